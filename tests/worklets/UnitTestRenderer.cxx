@@ -1,0 +1,347 @@
+// SPDX-FileCopyrightText: HVR developers
+// SPDX-License-Identifier: BSD-3-Clause
+// The kernels on meshes built here: closed forms, identities between paths, conservation.
+
+#include "TestMeshes.h"
+
+#include "hvr/BuildPartialComposites.h"
+#include "hvr/Error.h"
+#include "hvr/RenderPipeline.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+using namespace hvr;
+
+namespace
+{
+
+const float Transparent[4] = { 0, 0, 0, 0 };
+const double Infinity = std::numeric_limits<double>::infinity();
+
+double MaxDifference(const Image& a, const Image& b)
+{
+  EXPECT_EQ(a.Rgba.size(), b.Rgba.size());
+  double worst = 0;
+  for (std::size_t i = 0; i < a.Rgba.size() && i < b.Rgba.size(); ++i)
+    worst = std::max(worst, double(std::fabs(a.Rgba[i] - b.Rgba[i])));
+  return worst;
+}
+
+double Sum(const Image& image)
+{
+  double sum = 0;
+  for (float v : image.Rgba)
+    sum += v;
+  return sum;
+}
+
+Image Render(const TetMeshData& data, const SampleLattice& lattice,
+  const TransferFunctionTable& table, double threshold, RenderStatistics& statistics,
+  device::DeviceAdapter device = device::DeviceAdapter::Tbb)
+{
+  return RenderSingleProcess(
+    device::Invoker(device), data.View(), lattice, table, threshold, Transparent, statistics);
+}
+
+TransferFunction Constant(double minimum, double maximum, double opacity, double r, double g,
+  double b)
+{
+  TransferFunction f;
+  f.Colors = { { minimum, r, g, b }, { maximum, r, g, b } };
+  f.Opacities = { { minimum, opacity }, { maximum, opacity } };
+  return f;
+}
+
+// Camera on the z axis of the unit cube, looking down -z, with the lattice bounds chosen so that
+// the sample depths fall on z = 1 - k/16 exactly; with an odd image size the middle column and
+// row of pixel centres lie in the planes x = 1/2 and y = 1/2, so their samples sit exactly on
+// shared faces, edges and vertices of the cube grids.
+SampleLattice AlignedCubeLattice(int size)
+{
+  Camera camera;
+  camera.Position = { 0.5, 0.5, 3.0 };
+  camera.FocalPoint = { 0.5, 0.5, 0.0 };
+  camera.ViewUp = { 0, 1, 0 };
+  const double bounds[6] = { 0, 1, 0, 1, 1.0 + 1.0 / 32 - 4.0, 1.0 + 1.0 / 32 };
+  return SampleLattice::Make(camera, size, size, 64, bounds);
+}
+
+// Counts the lattice samples inside the half-open box [0, 1)^3, the convention the symbolic
+// perturbation P + (e, e^2, e^3) gives on the cube's own faces.
+std::uint64_t LatticeSamplesInUnitCube(const SampleLattice& l)
+{
+  std::uint64_t count = 0;
+  for (int y = 0; y < l.Height; ++y)
+    for (int x = 0; x < l.Width; ++x)
+    {
+      const Vec3 d = l.RayDirection(x, y);
+      for (int k = 0; k < l.SamplesPerRay; ++k)
+      {
+        const Vec3 p = l.SamplePoint(d, l.Depth(k));
+        count += p.X >= 0 && p.X < 1 && p.Y >= 0 && p.Y < 1 && p.Z >= 0 && p.Z < 1;
+      }
+    }
+  return count;
+}
+
+} // namespace
+
+TEST(ClosedForm, SlabOfConstantOpacityGivesBeerLambert)
+{
+  // A slab [-2, 2]^2 x [0, 1] of constant scalar seen from (0, 0, 5): every ray crosses the
+  // whole slab, n of its samples fall in it, and the sample spacing is Step |D|.
+  TetMeshData slab = test::MakeCubeGrid(4, -2.0, 2.0, [](double, double, double) { return 1.0; });
+  for (std::size_t i = 2; i < slab.Points.size(); i += 3)
+    slab.Points[i] = (slab.Points[i] + 2.0) / 4.0; // z from [-2, 2] to [0, 1]
+  Camera camera;
+  camera.Position = { 0, 0, 5 };
+  camera.FocalPoint = { 0, 0, 0 };
+  camera.ViewUp = { 0, 1, 0 };
+  const double bounds[6] = { -2, 2, -2, 2, -1, 1.5 };
+  const SampleLattice lattice = SampleLattice::Make(camera, 31, 31, 200, bounds);
+  const double a = 0.05, unit = 0.02;
+  const double colour[3] = { 0.9, 0.4, 0.1 };
+  const TransferFunctionTable table(
+    Constant(0.0, 2.0, a, colour[0], colour[1], colour[2]), 0.f, 2.f, unit);
+  RenderStatistics statistics;
+  const Image image = Render(slab, lattice, table, Infinity, statistics);
+  for (int y = 0; y < lattice.Height; y += 5)
+    for (int x = 0; x < lattice.Width; x += 5)
+    {
+      const Vec3 d = lattice.RayDirection(x, y);
+      int n = 0;
+      for (int k = 0; k < lattice.SamplesPerRay; ++k)
+      {
+        const double z = lattice.SamplePoint(d, lattice.Depth(k)).Z;
+        n += z >= 0.0 && z < 1.0;
+      }
+      const double spacing = lattice.Step * Length(d);
+      const double alpha = 1.0 - std::pow(1.0 - a, n * spacing / unit);
+      const float* pixel = &image.Rgba[4 * (y * lattice.Width + x)];
+      EXPECT_NEAR(pixel[3], alpha, 1e-4) << x << "," << y;
+      for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR(pixel[c], colour[c] * alpha, 1e-4) << x << "," << y;
+    }
+}
+
+TEST(PartialComposites, RandomRunsCompositeToTheDirectResult)
+{
+  // One pixel, one column of random scalars, cut into random runs. Each run goes through
+  // BuildPartialComposites alone; the sorted partials go through Composite. The reference
+  // composites every sample with equation (1) directly.
+  Camera camera;
+  const double bounds[6] = { -1, 1, -1, 1, -1, 1 };
+  const SampleLattice lattice = SampleLattice::Make(camera, 1, 1, 1000, bounds);
+  TransferFunction f;
+  f.Colors = { { 0, 1, 0, 0 }, { 0.5, 0, 1, 0 }, { 1, 0, 0, 1 } };
+  f.Opacities = { { 0, 0.0 }, { 0.3, 0.02 }, { 1, 0.08 } };
+  const TransferFunctionTable table(f, 0.f, 1.f, lattice.Step);
+  std::mt19937 random(7);
+  std::uniform_real_distribution<float> value(0.f, 1.f);
+  std::vector<float> column(1000);
+  for (float& v : column)
+    v = value(random);
+
+  for (int trial = 0; trial < 20; ++trial)
+  {
+    std::vector<PartialComposite> partials;
+    TileSampleBuffer buffer;
+    buffer.Prepare(1, 1000);
+    const PixelWindow tile{ 0, 0, 1, 1 };
+    int k = 0;
+    std::uniform_int_distribution<int> length(1, 120);
+    while (k < 1000)
+    {
+      const int end = std::min(1000, k + length(random));
+      for (int i = k; i < end; ++i)
+        buffer.Values[i] = column[i];
+      buffer.First[0] = k;
+      buffer.Last[0] = end - 1;
+      worklet::BuildPartialComposites(lattice, table, tile, buffer)(0, partials);
+      buffer.Clear(1);
+      k = end;
+    }
+    std::shuffle(partials.begin(), partials.end(), random);
+    SortPartialComposites(device::Invoker(), partials);
+    float composited[4];
+    CompositeWindow(device::Invoker(), partials, lattice, tile, Transparent, composited);
+
+    double r = 0, g = 0, b = 0, a = 0;
+    const double ratio = lattice.Step * Length(lattice.RayDirection(0, 0)) / lattice.Step;
+    for (float v : column)
+    {
+      float cr, cg, cb, logTransparency;
+      table.Lookup(v, cr, cg, cb, logTransparency);
+      const double alpha = 1.0 - std::exp2(double(logTransparency) * ratio);
+      r += (1 - a) * alpha * cr;
+      g += (1 - a) * alpha * cg;
+      b += (1 - a) * alpha * cb;
+      a += (1 - a) * alpha;
+    }
+    EXPECT_NEAR(composited[0], r, 1e-5);
+    EXPECT_NEAR(composited[1], g, 1e-5);
+    EXPECT_NEAR(composited[2], b, 1e-5);
+    EXPECT_NEAR(composited[3], a, 1e-5);
+  }
+}
+
+TEST(Watertight, SixTetrahedraAndThousandsGiveTheSameImageAndEverySampleOnce)
+{
+  auto field = [](double x, double y, double z) { return x + 2 * y + 3 * z; };
+  const TetMeshData coarse = test::MakeCubeGrid(1, 0.0, 1.0, field);
+  const TetMeshData fine = test::MakeCubeGrid(8, 0.0, 1.0, field);
+  ASSERT_EQ(coarse.Connectivity.size() / 4, 6u);
+  ASSERT_EQ(fine.Connectivity.size() / 4, 3072u);
+  const SampleLattice lattice = AlignedCubeLattice(33);
+  const TransferFunctionTable table(Constant(0, 6, 0.05, 1, 1, 1), 0.f, 6.f, lattice.Step);
+  // The opacity is constant but the colour follows the field, so a lost or doubled sample shows.
+  TransferFunction ramp = Constant(0, 6, 0.05, 0, 0, 0);
+  ramp.Colors = { { 0, 0, 0, 1 }, { 6, 1, 0.5, 0 } };
+  const TransferFunctionTable colours(ramp, 0.f, 6.f, lattice.Step);
+  const std::uint64_t expected = LatticeSamplesInUnitCube(lattice);
+  ASSERT_GT(expected, 0u);
+  for (double threshold : { 1.0, Infinity })
+  {
+    RenderStatistics a, b;
+    const Image one = Render(coarse, lattice, colours, threshold, a);
+    const Image many = Render(fine, lattice, colours, threshold, b);
+    EXPECT_EQ(a.ObjectOrder.Samples + a.ImageOrder.Samples, expected);
+    EXPECT_EQ(b.ObjectOrder.Samples + b.ImageOrder.Samples, expected);
+    EXPECT_LE(MaxDifference(one, many), 1e-5);
+    EXPECT_GT(Sum(one), 1.0);
+  }
+}
+
+TEST(Watertight, JitteredGridFromAnObliqueCameraCountsEverySampleOnce)
+{
+  const TetMeshData mesh =
+    test::MakeCubeGrid(10, 0.0, 1.0, [](double x, double, double) { return x; }, 0.2, 3);
+  Camera camera;
+  camera.Position = { 2.1, -1.7, 2.6 };
+  camera.FocalPoint = { 0.5, 0.5, 0.5 };
+  camera.ViewUp = { 0, 0, 1 };
+  const double bounds[6] = { 0, 1, 0, 1, 0, 1 };
+  const SampleLattice lattice = SampleLattice::Make(camera, 64, 48, 128, bounds);
+  const TransferFunctionTable table(Constant(0, 1, 0.01, 1, 1, 1), 0.f, 1.f, lattice.Step);
+  RenderStatistics statistics;
+  Render(mesh, lattice, table, 16.0, statistics);
+  // The jitter moves only interior points, so the mesh still fills the unit cube exactly.
+  EXPECT_EQ(statistics.ObjectOrder.Samples + statistics.ImageOrder.Samples,
+    LatticeSamplesInUnitCube(lattice));
+}
+
+TEST(Modes, ObjectImageAndHybridGiveTheSameImage)
+{
+  const TetMeshData mesh = test::MakeCubeGrid(12, -1.0, 1.0,
+    [](double x, double y, double z) { return std::sin(3 * x) * std::cos(2 * y) + z * z; }, 0.2);
+  Camera camera;
+  camera.Position = { 1.5, -3.0, 1.2 };
+  camera.FocalPoint = { 0, 0, 0 };
+  camera.ViewUp = { 0, 0, 1 };
+  const double bounds[6] = { -1, 1, -1, 1, -1, 1 };
+  const SampleLattice lattice = SampleLattice::Make(camera, 80, 60, 300, bounds);
+  const TransferFunction f = TransferFunction::MakePreset(OpacityPreset::Dense, -1.0, 2.0);
+  const TransferFunctionTable table(f, -1.f, 2.f, 0.02);
+  RenderStatistics reference;
+  const Image objectOrder = Render(mesh, lattice, table, Infinity, reference);
+  EXPECT_GT(reference.CulledCells, 0u); // the ramp leaves the low end transparent
+  EXPECT_GT(Sum(objectOrder), 10.0);
+  for (double threshold : { 1.0, 8.0, 64.0 })
+  {
+    RenderStatistics statistics;
+    const Image image = Render(mesh, lattice, table, threshold, statistics);
+    EXPECT_LE(MaxDifference(image, objectOrder), 1e-5) << "threshold " << threshold;
+    EXPECT_EQ(statistics.ObjectOrder.Samples + statistics.ImageOrder.Samples,
+      reference.ObjectOrder.Samples);
+    EXPECT_EQ(statistics.CulledCells, reference.CulledCells);
+    if (threshold == 1.0)
+      EXPECT_EQ(statistics.SmallCells, 0u);
+  }
+}
+
+TEST(Devices, TbbAndSerialGiveTheSameImage)
+{
+  const TetMeshData mesh = test::MakeCubeGrid(10, -1.0, 1.0,
+    [](double x, double y, double z) { return x * y + z; }, 0.15);
+  Camera camera;
+  camera.Position = { -2.0, -3.0, 2.0 };
+  const double bounds[6] = { -1, 1, -1, 1, -1, 1 };
+  const SampleLattice lattice = SampleLattice::Make(camera, 70, 50, 200, bounds);
+  const TransferFunctionTable table(
+    TransferFunction::MakePreset(OpacityPreset::Middle, -2.0, 2.0), -2.f, 2.f, 0.05);
+  for (double threshold : { 1.0, 16.0, Infinity })
+  {
+    RenderStatistics tbb, serial;
+    const Image a = Render(mesh, lattice, table, threshold, tbb, device::DeviceAdapter::Tbb);
+    const Image b = Render(mesh, lattice, table, threshold, serial, device::DeviceAdapter::Serial);
+    EXPECT_EQ(MaxDifference(a, b), 0.0);
+    EXPECT_EQ(tbb.ObjectOrder.Samples + tbb.ImageOrder.Samples,
+      serial.ObjectOrder.Samples + serial.ImageOrder.Samples);
+  }
+}
+
+TEST(Camera, InsidePresetSeesTheDataAroundIt)
+{
+  const TetMeshData mesh =
+    test::MakeCubeGrid(6, -1.0, 1.0, [](double x, double, double) { return x; });
+  const double bounds[6] = { -1, 1, -1, 1, -1, 1 };
+  const Camera camera = MakePresetCamera(CameraPreset::Inside, bounds);
+  ASSERT_LT(std::fabs(camera.Position.Y), 1.0);
+  const SampleLattice lattice = SampleLattice::Make(camera, 32, 32, 100, bounds);
+  const TransferFunctionTable table(Constant(-1, 1, 0.02, 1, 1, 1), -1.f, 1.f, 0.05);
+  RenderStatistics statistics;
+  const Image image = Render(mesh, lattice, table, 8.0, statistics);
+  // Every ray starts inside the cube, so every pixel sees some of it.
+  for (int p = 0; p < 32 * 32; ++p)
+    EXPECT_GT(image.Rgba[4 * p + 3], 0.0f) << p;
+}
+
+TEST(BadInput, ErrorsNameTheProblem)
+{
+  Camera camera;
+  const double bounds[6] = { -1, 1, -1, 1, -1, 1 };
+  auto message = [](const std::function<void()>& f) {
+    try
+    {
+      f();
+    }
+    catch (const Error& e)
+    {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message([&] { SampleLattice::Make(camera, 0, 10, 10, bounds); }).find("image size"),
+    std::string::npos);
+  EXPECT_NE(message([&] { SampleLattice::Make(camera, 10, 10, 0, bounds); })
+              .find("samples per ray"),
+    std::string::npos);
+  EXPECT_NE(message([&] { SampleLattice::Make(camera, 4096, 4096, 1000, bounds); }).find("2^32"),
+    std::string::npos);
+  Camera bad = camera;
+  bad.ViewUp = { 0, 0, 1 }; // parallel to the default view direction
+  EXPECT_NE(message([&] { SampleLattice::Make(bad, 10, 10, 10, bounds); }).find("view up"),
+    std::string::npos);
+  EXPECT_NE(message([] { ParseRenderMode("fast"); }).find("object, image or hybrid"),
+    std::string::npos);
+  EXPECT_NE(message([] { ParseOpacityPreset("foggy"); }).find("almost-transparent"),
+    std::string::npos);
+  EXPECT_NE(message([] { ParseCameraPreset("far"); }).find("zoom-out"), std::string::npos);
+  EXPECT_NE(message([] { device::ParseDeviceAdapter("cuda"); }).find("tbb or serial"),
+    std::string::npos);
+  TransferFunction unsorted = Constant(0, 1, 0.1, 1, 1, 1);
+  unsorted.Opacities = { { 1, 0.1 }, { 0, 0.2 } };
+  EXPECT_NE(message([&] { TransferFunctionTable(unsorted, 0.f, 1.f, 1.0); }).find("not sorted"),
+    std::string::npos);
+  const TetMeshData mesh = test::MakeCubeGrid(1, 0, 1, [](double, double, double) { return 0; });
+  const SampleLattice lattice = SampleLattice::Make(camera, 4, 4, 4, bounds);
+  const TransferFunctionTable table(Constant(0, 1, 0.1, 1, 1, 1), 0.f, 1.f, 1.0);
+  EXPECT_NE(message([&] {
+    AssessAllCells(device::Invoker(), mesh.View(), lattice, table, 0.5);
+  }).find("at least 1"),
+    std::string::npos);
+}

@@ -1,0 +1,15 @@
+# SPDX-FileCopyrightText: HVR developers
+# SPDX-License-Identifier: BSD-3-Clause
+# The kernels and their device layer: C++ and TBB only.
+add_library(hvrWorklets STATIC
+  hvr/device/Device.cxx
+  hvr/AssessCells.cxx
+  hvr/Composite.cxx
+  hvr/RenderPipeline.cxx
+  hvr/SampleCells.cxx
+  hvr/SampleLattice.cxx
+  hvr/TetMesh.cxx
+  hvr/TransferFunction.cxx)
+target_include_directories(hvrWorklets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hvrWorklets PUBLIC TBB::tbb)
+set_target_properties(hvrWorklets PROPERTIES POSITION_INDEPENDENT_CODE ON)

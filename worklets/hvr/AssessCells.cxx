@@ -1,0 +1,60 @@
+// SPDX-FileCopyrightText: HVR developers
+// SPDX-License-Identifier: BSD-3-Clause
+#include "AssessCells.h"
+
+#include "Error.h"
+
+#include <limits>
+
+namespace hvr
+{
+
+CellAssessment AssessAllCells(const device::Invoker& invoker, const TetMesh& mesh,
+  const SampleLattice& lattice, const TransferFunctionTable& table, double threshold)
+{
+  if (mesh.NumberOfTets > std::numeric_limits<std::uint32_t>::max())
+    throw Error("more than 2^32 tetrahedra on one process; distribute the mesh over more ranks");
+  if (!(threshold >= 1.0))
+    throw Error("the small-cell threshold must be at least 1 (1 = image order, inf = object order)");
+  CellAssessment result;
+  const std::size_t n = mesh.NumberOfTets;
+  result.Footprints.resize(n);
+  result.Classes.resize(n);
+  result.Estimates.resize(n);
+  invoker(n,
+    worklet::AssessCells(mesh, lattice, table, threshold, result.Footprints.data(),
+      result.Classes.data(), result.Estimates.data()));
+  for (CellClass c : result.Classes)
+  {
+    result.SmallCells += c == CellClass::Small;
+    result.LargeCells += c == CellClass::Large;
+    result.CulledCells += c == CellClass::Culled;
+  }
+  return result;
+}
+
+std::vector<std::uint32_t> CellAssessment::Select(
+  const device::Invoker& invoker, CellClass which) const
+{
+  // Count, then fill, in blocks so the fill can run in parallel and keep id order.
+  const std::size_t n = this->Classes.size();
+  const std::size_t block = 1 << 14;
+  const std::size_t blocks = (n + block - 1) / block;
+  std::vector<std::size_t> counts(blocks), offsets;
+  invoker(blocks, [&](std::size_t b) {
+    std::size_t count = 0;
+    for (std::size_t i = b * block; i < std::min(n, (b + 1) * block); ++i)
+      count += this->Classes[i] == which;
+    counts[b] = count;
+  }, 1);
+  std::vector<std::uint32_t> ids(invoker.ExclusiveScan(counts, offsets));
+  invoker(blocks, [&](std::size_t b) {
+    std::size_t out = offsets[b];
+    for (std::size_t i = b * block; i < std::min(n, (b + 1) * block); ++i)
+      if (this->Classes[i] == which)
+        ids[out++] = std::uint32_t(i);
+  }, 1);
+  return ids;
+}
+
+} // namespace hvr

@@ -1,0 +1,142 @@
+// SPDX-FileCopyrightText: HVR developers
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+// Cell assessment (paper 3.2.2). For one tetrahedron: the pixels whose centres its screen-space
+// bounding box covers, the depth samples its view-depth range overlaps, and their product, the
+// estimated number of samples, which over-estimates the real count. A cell is culled when the
+// estimate is zero (outside the view or between two sample planes) or when its scalar range maps
+// to zero opacity; otherwise it is small when the estimate is below the threshold and large when
+// not. Threshold 1 makes every visible cell large (image order), infinity makes all small
+// (object order).
+
+#include "SampleLattice.h"
+#include "TetMesh.h"
+#include "TransferFunction.h"
+
+#include <cmath>
+#include <cstdint>
+
+namespace hvr
+{
+
+enum class CellClass : std::uint8_t
+{
+  Culled = 0,
+  Small = 1,
+  Large = 2
+};
+
+/// Inclusive pixel range of a cell's screen-space bounding box.
+struct CellFootprint
+{
+  std::int32_t X0, X1, Y0, Y1;
+};
+
+namespace worklet
+{
+
+struct AssessCells
+{
+  AssessCells(const TetMesh& mesh, const SampleLattice& lattice,
+    const TransferFunctionTable& table, double threshold, CellFootprint* footprints,
+    CellClass* classes, std::uint64_t* estimates)
+    : Mesh(mesh)
+    , Lattice(lattice)
+    , Table(table)
+    , Threshold(threshold)
+    , Footprints(footprints)
+    , Classes(classes)
+    , Estimates(estimates)
+  {
+  }
+
+  void operator()(std::size_t tet) const
+  {
+    const SampleLattice& l = this->Lattice;
+    double xmin = HUGE_VAL, xmax = -HUGE_VAL, ymin = HUGE_VAL, ymax = -HUGE_VAL;
+    double zmin = HUGE_VAL, zmax = -HUGE_VAL;
+    bool behindEye = false;
+    const std::int64_t* c = this->Mesh.Connectivity + 4 * tet;
+    for (int i = 0; i < 4; ++i)
+    {
+      double px, py, depth;
+      l.Project(this->Mesh.Point(c[i]), px, py, depth);
+      zmin = std::fmin(zmin, depth);
+      zmax = std::fmax(zmax, depth);
+      if (!(depth > 1e-12 * l.Near))
+      {
+        behindEye = true; // the projection is unbounded: take the whole image
+        continue;
+      }
+      xmin = std::fmin(xmin, px);
+      xmax = std::fmax(xmax, px);
+      ymin = std::fmin(ymin, py);
+      ymax = std::fmax(ymax, py);
+    }
+    CellFootprint f{ 0, l.Width - 1, 0, l.Height - 1 };
+    if (!behindEye)
+    {
+      // A hair of margin so a ray through a vertex or an edge is never left out by rounding;
+      // SampleCells decides exactly which samples the cell owns.
+      const double margin = 1e-6;
+      f.X0 = int(std::fmin(std::fmax(std::ceil(xmin - margin), 0.0), double(l.Width)));
+      f.X1 = int(std::fmax(std::fmin(std::floor(xmax + margin), double(l.Width - 1)), -1.0));
+      f.Y0 = int(std::fmin(std::fmax(std::ceil(ymin - margin), 0.0), double(l.Height)));
+      f.Y1 = int(std::fmax(std::fmin(std::floor(ymax + margin), double(l.Height - 1)), -1.0));
+    }
+    int k0, k1;
+    l.DepthIndexRange(zmin - 1e-9 * std::fabs(zmin), zmax + 1e-9 * std::fabs(zmax), k0, k1);
+    const std::uint64_t pixels = (f.X1 >= f.X0 && f.Y1 >= f.Y0)
+      ? std::uint64_t(f.X1 - f.X0 + 1) * std::uint64_t(f.Y1 - f.Y0 + 1)
+      : 0;
+    const std::uint64_t depths = k1 >= k0 ? std::uint64_t(k1 - k0 + 1) : 0;
+    const std::uint64_t estimate = pixels * depths;
+    this->Footprints[tet] = f;
+    this->Estimates[tet] = estimate;
+
+    float s[4];
+    this->Mesh.TetScalars(tet, s);
+    const float low = std::fmin(std::fmin(s[0], s[1]), std::fmin(s[2], s[3]));
+    const float high = std::fmax(std::fmax(s[0], s[1]), std::fmax(s[2], s[3]));
+    if (estimate == 0 || this->Table.IsTransparent(low, high))
+      this->Classes[tet] = CellClass::Culled;
+    else
+      this->Classes[tet] = double(estimate) < this->Threshold ? CellClass::Small : CellClass::Large;
+  }
+
+  TetMesh Mesh;
+  const SampleLattice& Lattice;
+  const TransferFunctionTable& Table;
+  double Threshold;
+  CellFootprint* Footprints;
+  CellClass* Classes;
+  std::uint64_t* Estimates;
+};
+
+} // namespace worklet
+} // namespace hvr
+
+#include "device/Device.h"
+
+#include <vector>
+
+namespace hvr
+{
+
+struct CellAssessment
+{
+  std::vector<CellFootprint> Footprints;
+  std::vector<CellClass> Classes;
+  std::vector<std::uint64_t> Estimates;
+  std::uint64_t SmallCells = 0, LargeCells = 0, CulledCells = 0;
+
+  /// Ids of the cells of one class, in id order (count, scan, fill).
+  std::vector<std::uint32_t> Select(const device::Invoker& invoker, CellClass which) const;
+};
+
+/// Runs AssessCells over every tetrahedron of the mesh.
+CellAssessment AssessAllCells(const device::Invoker& invoker, const TetMesh& mesh,
+  const SampleLattice& lattice, const TransferFunctionTable& table, double threshold);
+
+} // namespace hvr

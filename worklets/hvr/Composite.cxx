@@ -1,0 +1,42 @@
+// SPDX-FileCopyrightText: HVR developers
+// SPDX-License-Identifier: BSD-3-Clause
+#include "Composite.h"
+
+#include <algorithm>
+
+namespace hvr
+{
+
+void SortPartialComposites(const device::Invoker& invoker, std::vector<PartialComposite>& partials)
+{
+  std::vector<std::uint32_t> keys(partials.size());
+  invoker(partials.size(), [&](std::size_t i) { keys[i] = partials[i].Start; });
+  invoker.SortByKey(keys, partials);
+}
+
+std::size_t CompositeWindow(const device::Invoker& invoker,
+  const std::vector<PartialComposite>& sorted, const SampleLattice& lattice,
+  const PixelWindow& window, const float background[4], float* rgba)
+{
+  const std::size_t pixels = std::size_t(window.Width()) * std::size_t(window.Height());
+  std::vector<std::size_t> begin(pixels), end(pixels);
+  const std::size_t spr = std::size_t(lattice.SamplesPerRay);
+  invoker(pixels, [&](std::size_t i) {
+    const std::size_t x = window.X0 + i % window.Width();
+    const std::size_t y = window.Y0 + i / window.Width();
+    const std::size_t pixel = y * std::size_t(lattice.Width) + x;
+    auto byStart = [](const PartialComposite& p, std::size_t index) { return p.Start < index; };
+    begin[i] = std::size_t(
+      std::lower_bound(sorted.begin(), sorted.end(), pixel * spr, byStart) - sorted.begin());
+    end[i] = std::size_t(
+      std::lower_bound(sorted.begin() + begin[i], sorted.end(), (pixel + 1) * spr, byStart) -
+      sorted.begin());
+  });
+  invoker(pixels, worklet::Composite(sorted.data(), begin.data(), end.data(), background, rgba));
+  std::size_t used = 0;
+  for (std::size_t i = 0; i < pixels; ++i)
+    used += end[i] - begin[i];
+  return used;
+}
+
+} // namespace hvr

@@ -1,0 +1,83 @@
+// SPDX-FileCopyrightText: HVR developers
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+// Compositing (paper 3.4.2): a pixel's partial composites, already in depth order, are blended
+// front to back with equation (3) on premultiplied colour,
+//   C += (1 - A) C_pc,   A += (1 - A) A_pc,
+// and the result goes over the background: C + (1 - A) C_bg, A + (1 - A) A_bg.
+
+#include "PartialComposite.h"
+
+#include <cstddef>
+#include <cstdint>
+
+namespace hvr
+{
+namespace worklet
+{
+
+struct Composite
+{
+  /// partials sorted by Start; [begin[i], end[i]) are those of the window's pixel i.
+  /// rgba receives 4 floats per pixel of the window.
+  Composite(const PartialComposite* partials, const std::size_t* begin, const std::size_t* end,
+    const float background[4], float* rgba)
+    : Partials(partials)
+    , Begin(begin)
+    , End(end)
+    , Rgba(rgba)
+  {
+    for (int i = 0; i < 4; ++i)
+      this->Background[i] = background[i];
+  }
+
+  void operator()(std::size_t pixel) const
+  {
+    float r = 0.f, g = 0.f, b = 0.f, a = 0.f;
+    for (std::size_t i = this->Begin[pixel]; i < this->End[pixel]; ++i)
+    {
+      const PartialComposite& p = this->Partials[i];
+      const float t = 1.f - a;
+      r += t * p.R;
+      g += t * p.G;
+      b += t * p.B;
+      a += t * p.A;
+    }
+    const float t = 1.f - a;
+    float* out = this->Rgba + 4 * pixel;
+    out[0] = r + t * this->Background[0];
+    out[1] = g + t * this->Background[1];
+    out[2] = b + t * this->Background[2];
+    out[3] = a + t * this->Background[3];
+  }
+
+  const PartialComposite* Partials;
+  const std::size_t* Begin;
+  const std::size_t* End;
+  float Background[4];
+  float* Rgba;
+};
+
+} // namespace worklet
+} // namespace hvr
+
+#include "SampleCells.h"
+#include "SampleLattice.h"
+#include "device/Device.h"
+
+#include <vector>
+
+namespace hvr
+{
+
+/// Orders partial composites by Start: by pixel, then front to back.
+void SortPartialComposites(const device::Invoker& invoker, std::vector<PartialComposite>& partials);
+
+/// Composites the sorted partial composites of the window's pixels into rgba (4 floats a pixel
+/// of the window, rows of window.Width()). Returns the number of partial composites used.
+std::size_t CompositeWindow(const device::Invoker& invoker,
+  const std::vector<PartialComposite>& sorted, const SampleLattice& lattice,
+  const PixelWindow& window, const float background[4], float* rgba);
+
+} // namespace hvr

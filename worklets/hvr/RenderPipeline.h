@@ -1,0 +1,62 @@
+// SPDX-FileCopyrightText: HVR developers
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+// The whole pipeline in one process. The distributed filter runs the same phases with the
+// exchange between the object-order and image-order sampling.
+
+#include "AssessCells.h"
+#include "Composite.h"
+#include "SampleCells.h"
+#include "SampleLattice.h"
+#include "TetMesh.h"
+#include "TransferFunction.h"
+#include "device/Device.h"
+
+#include <string>
+#include <vector>
+
+namespace hvr
+{
+
+/// The three modes are three thresholds (paper Fig. 2).
+enum class RenderMode
+{
+  ObjectOrder,
+  ImageOrder,
+  Hybrid
+};
+
+RenderMode ParseRenderMode(const std::string& name);
+const char* RenderModeName(RenderMode mode);
+
+/// The hybrid default: cells with fewer estimated samples are sampled in object order.
+constexpr double DefaultSmallCellThreshold = 64.0;
+
+/// Object order: infinity; image order: 1; hybrid: the given threshold.
+double EffectiveThreshold(RenderMode mode, double threshold);
+
+struct RenderStatistics
+{
+  double AssessSeconds = 0;
+  SamplingCounters ObjectOrder; ///< small cells
+  SamplingCounters ImageOrder;  ///< large cells
+  double CompositeSeconds = 0;
+  double TotalSeconds = 0;
+  std::uint64_t SmallCells = 0, LargeCells = 0, CulledCells = 0;
+  std::uint64_t PartialCompositesComposited = 0;
+};
+
+struct Image
+{
+  int Width = 0, Height = 0;
+  std::vector<float> Rgba; ///< 4 floats a pixel, row 0 at the bottom
+};
+
+/// Assess, sample small cells, sample large cells (per tile), composite.
+Image RenderSingleProcess(const device::Invoker& invoker, const TetMesh& mesh,
+  const SampleLattice& lattice, const TransferFunctionTable& table, double threshold,
+  const float background[4], RenderStatistics& statistics,
+  const ProgressCallback& progress = nullptr);
+
+} // namespace hvr

@@ -1,0 +1,146 @@
+// SPDX-FileCopyrightText: HVR developers
+// SPDX-License-Identifier: BSD-3-Clause
+#include "SampleCells.h"
+
+#include "BuildPartialComposites.h"
+
+#include <atomic>
+#include <chrono>
+#include <mutex>
+
+namespace hvr
+{
+
+namespace
+{
+using Clock = std::chrono::steady_clock;
+double Seconds(Clock::time_point a, Clock::time_point b)
+{
+  return std::chrono::duration<double>(b - a).count();
+}
+} // namespace
+
+std::vector<PartialComposite> SampleCellsInWindow(const device::Invoker& invoker,
+  const TetMesh& mesh, const std::vector<std::uint32_t>& cells, const CellFootprint* footprints,
+  const SampleLattice& lattice, const TransferFunctionTable& table, const PixelWindow& window,
+  SamplingCounters& counters, const ProgressCallback& progress)
+{
+  if (window.Empty() || cells.empty())
+    return {};
+  const Clock::time_point begin = Clock::now();
+  const int tilesX = (window.Width() + TileSize - 1) / TileSize;
+  const int tilesY = (window.Height() + TileSize - 1) / TileSize;
+  const std::size_t tiles = std::size_t(tilesX) * tilesY;
+
+  // Bin the cells by the tiles their footprints overlap: count, scan, fill, sort by tile.
+  auto tileRange = [&](const CellFootprint& f, int& tx0, int& tx1, int& ty0, int& ty1) {
+    const int x0 = std::max(f.X0, window.X0), x1 = std::min(f.X1, window.X1 - 1);
+    const int y0 = std::max(f.Y0, window.Y0), y1 = std::min(f.Y1, window.Y1 - 1);
+    if (x1 < x0 || y1 < y0)
+    {
+      tx0 = ty0 = 0;
+      tx1 = ty1 = -1;
+      return;
+    }
+    tx0 = (x0 - window.X0) / TileSize;
+    tx1 = (x1 - window.X0) / TileSize;
+    ty0 = (y0 - window.Y0) / TileSize;
+    ty1 = (y1 - window.Y0) / TileSize;
+  };
+  std::vector<std::uint32_t> counts(cells.size()), offsets;
+  invoker(cells.size(), [&](std::size_t i) {
+    int tx0, tx1, ty0, ty1;
+    tileRange(footprints[cells[i]], tx0, tx1, ty0, ty1);
+    counts[i] = std::uint32_t(std::max(0, tx1 - tx0 + 1) * std::max(0, ty1 - ty0 + 1));
+  });
+  const std::size_t pairs = invoker.ExclusiveScan(counts, offsets);
+  std::vector<std::uint32_t> tileOfPair(pairs), cellOfPair(pairs);
+  invoker(cells.size(), [&](std::size_t i) {
+    int tx0, tx1, ty0, ty1;
+    tileRange(footprints[cells[i]], tx0, tx1, ty0, ty1);
+    std::size_t out = offsets[i];
+    for (int ty = ty0; ty <= ty1; ++ty)
+      for (int tx = tx0; tx <= tx1; ++tx)
+      {
+        tileOfPair[out] = std::uint32_t(ty * tilesX + tx);
+        cellOfPair[out++] = cells[i];
+      }
+  });
+  invoker.SortByKey(tileOfPair, cellOfPair);
+  std::vector<std::size_t> tileStart(tiles + 1, 0);
+  for (std::uint32_t t : tileOfPair)
+    ++tileStart[t + 1];
+  for (std::size_t t = 0; t < tiles; ++t)
+    tileStart[t + 1] += tileStart[t];
+
+  // Sample and build partial composites one tile at a time, each in its thread's buffer.
+  device::ThreadLocal<TileSampleBuffer> buffers;
+  std::vector<std::vector<PartialComposite>> tilePartials(tiles);
+  std::vector<std::uint64_t> tileSamples(tiles, 0);
+  std::vector<double> tileSamplingTime(tiles, 0), tilePartialTime(tiles, 0);
+  std::atomic<std::size_t> done{ 0 };
+  std::mutex progressMutex;
+  invoker(tiles, [&](std::size_t t) {
+    if (tileStart[t] == tileStart[t + 1])
+      return;
+    PixelWindow tile;
+    tile.X0 = window.X0 + int(t % tilesX) * TileSize;
+    tile.Y0 = window.Y0 + int(t / tilesX) * TileSize;
+    tile.X1 = std::min(tile.X0 + TileSize, window.X1);
+    tile.Y1 = std::min(tile.Y0 + TileSize, window.Y1);
+    TileSampleBuffer& buffer = buffers.Local();
+    buffer.Prepare(TileSize * TileSize, lattice.SamplesPerRay);
+    const Clock::time_point t0 = Clock::now();
+    const worklet::SampleCells sample(mesh, lattice, tile, buffer);
+    std::uint64_t samples = 0;
+    for (std::size_t p = tileStart[t]; p < tileStart[t + 1]; ++p)
+    {
+      const std::uint32_t cell = cellOfPair[p];
+      const CellFootprint& f = footprints[cell];
+      samples += sample(cell, f.X0, f.X1, f.Y0, f.Y1);
+    }
+    const Clock::time_point t1 = Clock::now();
+    const worklet::BuildPartialComposites build(lattice, table, tile, buffer);
+    const int pixels = tile.Width() * tile.Height();
+    for (int local = 0; local < pixels; ++local)
+      build(local, tilePartials[t]);
+    buffer.Clear(pixels);
+    const Clock::time_point t2 = Clock::now();
+    tileSamples[t] = samples;
+    tileSamplingTime[t] = Seconds(t0, t1);
+    tilePartialTime[t] = Seconds(t1, t2);
+    const std::size_t finished = ++done;
+    if (progress && (finished % 64 == 0 || finished == tiles))
+    {
+      std::lock_guard<std::mutex> lock(progressMutex);
+      progress(double(finished) / double(tiles));
+    }
+  }, 1);
+
+  // Gather the tiles' partial composites: count, scan, fill.
+  std::vector<std::size_t> partialCounts(tiles), partialOffsets;
+  for (std::size_t t = 0; t < tiles; ++t)
+    partialCounts[t] = tilePartials[t].size();
+  std::vector<PartialComposite> partials(invoker.ExclusiveScan(partialCounts, partialOffsets));
+  invoker(tiles, [&](std::size_t t) {
+    std::copy(tilePartials[t].begin(), tilePartials[t].end(), partials.begin() + partialOffsets[t]);
+    std::vector<PartialComposite>().swap(tilePartials[t]);
+  }, 1);
+
+  double sampling = 0, building = 0;
+  for (std::size_t t = 0; t < tiles; ++t)
+  {
+    counters.Samples += tileSamples[t];
+    sampling += tileSamplingTime[t];
+    building += tilePartialTime[t];
+  }
+  counters.PartialComposites += partials.size();
+  // The two steps interleave tile by tile; split the pass's wall time by their thread time.
+  const double wall = Seconds(begin, Clock::now());
+  const double busy = sampling + building;
+  counters.SamplingSeconds += busy > 0 ? wall * sampling / busy : wall;
+  counters.PartialCompositeSeconds += busy > 0 ? wall * building / busy : 0;
+  return partials;
+}
+
+} // namespace hvr

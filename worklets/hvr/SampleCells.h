@@ -1,0 +1,278 @@
+// SPDX-FileCopyrightText: HVR developers
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+// Cell sampling: writes the scalar at every lattice sample a tetrahedron owns, for the pixels of
+// one image tile, into that tile's sample buffer.
+//
+// Along the ray P(s) = Eye + s D of a pixel the barycentric coordinates of the tetrahedron are
+// affine in the view depth s, l_i(s) = a_i + s b_i, and so is the linearly interpolated scalar,
+// f(s) = sum_i l_i(s) f_i. A sample at depth s belongs to the tetrahedron when every l_i(s) >= 0.
+//
+// Ownership is exact, so a sample on a face, an edge or a vertex shared by several cells goes to
+// exactly one of them. Where some l_i is within rounding of zero the sign is decided again with
+// an orientation test on the face opposite vertex i, evaluated with the face's vertices in
+// lexicographic coordinate order: both cells that share the face then compute the very same
+// number, with opposite meaning. A point exactly on the face is pushed off it by the symbolic
+// perturbation P + (e, e^2, e^3) (simulation of simplicity), which every face sees alike, so the
+// perturbed point lies in exactly one cell. Coordinates rather than point ids fix the order so
+// that two ranks holding the two sides of a face with different local ids still agree.
+
+#include "SampleLattice.h"
+#include "TetMesh.h"
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace hvr
+{
+
+/// An image-space rectangle of pixels, [X0, X1) x [Y0, Y1).
+struct PixelWindow
+{
+  int X0 = 0, Y0 = 0, X1 = 0, Y1 = 0;
+  int Width() const { return this->X1 - this->X0; }
+  int Height() const { return this->Y1 - this->Y0; }
+  bool Empty() const { return this->X1 <= this->X0 || this->Y1 <= this->Y0; }
+};
+
+/// The samples of one image tile: SamplesPerRay floats a pixel, NaN where no cell wrote, and for
+/// each pixel the first and last depth index written. Sampling leaves only those ranges dirty,
+/// and Clear restores them, so a buffer is filled with NaN once and then reused for every tile
+/// its thread takes.
+struct TileSampleBuffer
+{
+  int Pixels = 0;
+  int SamplesPerRay = 0;
+  std::vector<float> Values;
+  std::vector<std::int32_t> First, Last;
+
+  void Prepare(int pixels, int samplesPerRay)
+  {
+    if (pixels <= this->Pixels && samplesPerRay == this->SamplesPerRay)
+      return;
+    this->Pixels = pixels;
+    this->SamplesPerRay = samplesPerRay;
+    this->Values.assign(std::size_t(pixels) * samplesPerRay, std::numeric_limits<float>::quiet_NaN());
+    this->First.assign(pixels, std::numeric_limits<std::int32_t>::max());
+    this->Last.assign(pixels, -1);
+  }
+
+  void Clear(int pixels)
+  {
+    for (int p = 0; p < pixels; ++p)
+    {
+      if (this->Last[p] >= this->First[p])
+      {
+        float* column = &this->Values[std::size_t(p) * this->SamplesPerRay];
+        std::fill(column + this->First[p], column + this->Last[p] + 1,
+          std::numeric_limits<float>::quiet_NaN());
+      }
+      this->First[p] = std::numeric_limits<std::int32_t>::max();
+      this->Last[p] = -1;
+    }
+  }
+};
+
+namespace worklet
+{
+
+/// Sign of the orientation of p against the face (a, b, c) in canonical order, with the
+/// symbolic perturbation deciding the exact zero. Returns +1 or -1 (0 for a degenerate face).
+inline int CanonicalFaceSide(Vec3 a, Vec3 b, Vec3 c, const Vec3& p, const Vec3& opposite)
+{
+  if (LexicographicLess(b, a))
+    std::swap(a, b);
+  if (LexicographicLess(c, b))
+    std::swap(b, c);
+  if (LexicographicLess(b, a))
+    std::swap(a, b);
+  const Vec3 n = Cross(b - a, c - a);
+  const double side = Dot(n, opposite - a);
+  double o = Dot(n, p - a);
+  if (o == 0.0)
+    o = n.X != 0.0 ? n.X : (n.Y != 0.0 ? n.Y : n.Z);
+  if (o == 0.0 || side == 0.0)
+    return 0;
+  return (o > 0.0) == (side > 0.0) ? 1 : -1;
+}
+
+struct SampleCells
+{
+  SampleCells(const TetMesh& mesh, const SampleLattice& lattice, const PixelWindow& tile,
+    TileSampleBuffer& buffer)
+    : Mesh(mesh)
+    , Lattice(lattice)
+    , Tile(tile)
+    , Buffer(buffer)
+  {
+  }
+
+  /// Samples tetrahedron tet over the pixels of the tile inside [x0, x1] x [y0, y1] (its
+  /// footprint). Returns the number of samples written.
+  std::uint64_t operator()(std::size_t tet, int x0, int x1, int y0, int y1) const
+  {
+    const SampleLattice& l = this->Lattice;
+    const std::int64_t* c = this->Mesh.Connectivity + 4 * tet;
+    Vec3 v[4];
+    for (int i = 0; i < 4; ++i)
+      v[i] = this->Mesh.Point(c[i]);
+    float f[4];
+    this->Mesh.TetScalars(tet, f);
+
+    // Barycentric gradients: rows of the inverse of [v1 - v0, v2 - v0, v3 - v0].
+    const Vec3 e1 = v[1] - v[0], e2 = v[2] - v[0], e3 = v[3] - v[0];
+    const Vec3 c23 = Cross(e2, e3), c31 = Cross(e3, e1), c12 = Cross(e1, e2);
+    const double det = Dot(e1, c23);
+    if (det == 0.0 || !std::isfinite(det))
+      return 0; // a flat tetrahedron owns no volume, hence no sample
+    const double inv = 1.0 / det;
+    Vec3 g[4];
+    g[1] = inv * c23;
+    g[2] = inv * c31;
+    g[3] = inv * c12;
+    g[0] = { -(g[1].X + g[2].X + g[3].X), -(g[1].Y + g[2].Y + g[3].Y),
+      -(g[1].Z + g[2].Z + g[3].Z) };
+    double a[4];
+    // a[i] = l_i(Eye) = g_i . (Eye - v_j) for a vertex v_j where l_i vanishes.
+    for (int i = 0; i < 4; ++i)
+      a[i] = Dot(g[i], l.Eye - v[i == 0 ? 1 : 0]);
+
+    x0 = std::max(x0, this->Tile.X0);
+    x1 = std::min(x1, this->Tile.X1 - 1);
+    y0 = std::max(y0, this->Tile.Y0);
+    y1 = std::min(y1, this->Tile.Y1 - 1);
+    const int spr = l.SamplesPerRay;
+    const int tileWidth = this->Tile.Width();
+    std::uint64_t written = 0;
+    for (int y = y0; y <= y1; ++y)
+    {
+      for (int x = x0; x <= x1; ++x)
+      {
+        const Vec3 d = l.RayDirection(x, y);
+        double b[4];
+        double enter = -HUGE_VAL, leave = HUGE_VAL;
+        for (int i = 0; i < 4; ++i)
+        {
+          b[i] = Dot(g[i], d);
+          const double tolerance = 1e-9 * (1.0 + std::fabs(a[i]));
+          // l_i(s) >= -tolerance bounds s from below where b_i > 0, from above where b_i < 0.
+          if (b[i] > 0.0)
+            enter = std::fmax(enter, -(a[i] + tolerance) / b[i]);
+          else if (b[i] < 0.0)
+            leave = std::fmin(leave, -(a[i] + tolerance) / b[i]);
+          else if (a[i] < -tolerance)
+            enter = HUGE_VAL; // parallel to the face, outside it
+        }
+        if (!(enter <= leave))
+          continue;
+        int k0, k1;
+        l.DepthIndexRange(enter, leave, k0, k1);
+        if (k0 > k1 + 1)
+          continue;
+        // One more candidate at each end against rounding in the index arithmetic; Owns decides.
+        k0 = std::max(k0 - 1, 0);
+        k1 = std::min(k1 + 1, spr - 1);
+        const double fa = a[0] * f[0] + a[1] * f[1] + a[2] * f[2] + a[3] * f[3];
+        const double fb = b[0] * f[0] + b[1] * f[1] + b[2] * f[2] + b[3] * f[3];
+        const int local = (y - this->Tile.Y0) * tileWidth + (x - this->Tile.X0);
+        float* column = &this->Buffer.Values[std::size_t(local) * spr];
+        int first = std::numeric_limits<int>::max(), last = -1;
+        for (int k = k0; k <= k1; ++k)
+        {
+          const double s = l.Depth(k);
+          if (!this->Owns(v, a, b, s, d))
+            continue;
+          column[k] = float(fa + s * fb);
+          first = std::min(first, k);
+          last = k;
+          ++written;
+        }
+        if (last >= 0)
+        {
+          this->Buffer.First[local] = std::min(this->Buffer.First[local], first);
+          this->Buffer.Last[local] = std::max(this->Buffer.Last[local], last);
+        }
+      }
+    }
+    return written;
+  }
+
+  /// Does the tetrahedron own the sample at depth s on ray d?
+  bool Owns(const Vec3 v[4], const double a[4], const double b[4], double s, const Vec3& d) const
+  {
+    bool exact = false;
+    for (int i = 0; i < 4; ++i)
+    {
+      const double lambda = a[i] + s * b[i];
+      const double tolerance = 1e-9 * (1.0 + std::fabs(a[i]) + std::fabs(s * b[i]));
+      if (lambda < -tolerance)
+        return false;
+      if (lambda <= tolerance)
+        exact = true;
+    }
+    if (!exact)
+      return true;
+    const Vec3 p = this->Lattice.SamplePoint(d, s);
+    for (int i = 0; i < 4; ++i)
+    {
+      const double lambda = a[i] + s * b[i];
+      const double tolerance = 1e-9 * (1.0 + std::fabs(a[i]) + std::fabs(s * b[i]));
+      if (lambda > tolerance)
+        continue;
+      const Vec3& f0 = v[(i + 1) & 3];
+      const Vec3& f1 = v[(i + 2) & 3];
+      const Vec3& f2 = v[(i + 3) & 3];
+      if (CanonicalFaceSide(f0, f1, f2, p, v[i]) <= 0)
+        return false;
+    }
+    return true;
+  }
+
+  TetMesh Mesh;
+  const SampleLattice& Lattice;
+  PixelWindow Tile;
+  TileSampleBuffer& Buffer;
+};
+
+} // namespace worklet
+} // namespace hvr
+
+#include "AssessCells.h"
+#include "PartialComposite.h"
+#include "TransferFunction.h"
+#include "device/Device.h"
+
+#include <functional>
+
+namespace hvr
+{
+
+/// Figures of one sampling pass.
+struct SamplingCounters
+{
+  std::uint64_t Samples = 0;
+  std::uint64_t PartialComposites = 0;
+  double SamplingSeconds = 0;         ///< wall time of the pass spent sampling cells
+  double PartialCompositeSeconds = 0; ///< wall time of the pass spent building partials
+};
+
+/// Side of the square image tiles a thread samples at a time. The tile's sample buffer, the only
+/// memory a pass needs beyond its cell lists and its output, is TileSize^2 x SamplesPerRay floats
+/// a thread: 1 MB at 1000 samples per ray.
+constexpr int TileSize = 16;
+
+/// Progress in [0, 1]; called from any thread, one call at a time.
+using ProgressCallback = std::function<void(double)>;
+
+/// Samples the given cells of the mesh over the pixels of window and turns the samples into
+/// partial composites (SampleCells then BuildPartialComposites, one tile at a time).
+/// footprints is indexed by tetrahedron id.
+std::vector<PartialComposite> SampleCellsInWindow(const device::Invoker& invoker,
+  const TetMesh& mesh, const std::vector<std::uint32_t>& cells, const CellFootprint* footprints,
+  const SampleLattice& lattice, const TransferFunctionTable& table, const PixelWindow& window,
+  SamplingCounters& counters, const ProgressCallback& progress = nullptr);
+
+} // namespace hvr

@@ -1,0 +1,143 @@
+// SPDX-FileCopyrightText: HVR developers
+// SPDX-License-Identifier: BSD-3-Clause
+#include "SampleLattice.h"
+
+#include "Error.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace hvr
+{
+
+CameraPreset ParseCameraPreset(const std::string& name)
+{
+  if (name == "zoom-out")
+    return CameraPreset::ZoomOut;
+  if (name == "mid-zoom")
+    return CameraPreset::MidZoom;
+  if (name == "zoom-in")
+    return CameraPreset::ZoomIn;
+  if (name == "inside")
+    return CameraPreset::Inside;
+  throw Error("unknown camera preset '" + name +
+    "': use zoom-out, mid-zoom, zoom-in or inside, or give position, focal point and view up");
+}
+
+const char* CameraPresetName(CameraPreset preset)
+{
+  switch (preset)
+  {
+    case CameraPreset::ZoomOut:
+      return "zoom-out";
+    case CameraPreset::MidZoom:
+      return "mid-zoom";
+    case CameraPreset::ZoomIn:
+      return "zoom-in";
+    case CameraPreset::Inside:
+      return "inside";
+  }
+  return "?";
+}
+
+Camera MakePresetCamera(CameraPreset preset, const double bounds[6], double viewAngle)
+{
+  const Vec3 centre{ 0.5 * (bounds[0] + bounds[1]), 0.5 * (bounds[2] + bounds[3]),
+    0.5 * (bounds[4] + bounds[5]) };
+  const double radius = 0.5 *
+    Length(Vec3{ bounds[1] - bounds[0], bounds[3] - bounds[2], bounds[5] - bounds[4] });
+  const Vec3 forward = Normalized(Vec3{ 0.0, -1.0, -0.3 });
+  const double fit = radius / std::sin(0.5 * viewAngle * M_PI / 180.0); // sphere just fits
+  double distance = 0;
+  switch (preset)
+  {
+    case CameraPreset::ZoomOut:
+      distance = 2.0 * fit; // the data fills about half the image
+      break;
+    case CameraPreset::MidZoom:
+      distance = 0.8 * fit; // the data fills the image
+      break;
+    case CameraPreset::ZoomIn:
+      distance = 1.2 * radius; // outside the bounding sphere, the data overfills the image
+      break;
+    case CameraPreset::Inside:
+      distance = 0.2 * radius; // in the data, a fifth of the radius in front of the centre
+      break;
+  }
+  Camera camera;
+  camera.Position = centre - distance * forward;
+  camera.FocalPoint = centre;
+  camera.ViewUp = Vec3{ 0, 0, 1 };
+  camera.ViewAngle = viewAngle;
+  return camera;
+}
+
+SampleLattice SampleLattice::Make(
+  const Camera& camera, int width, int height, int samplesPerRay, const double bounds[6])
+{
+  if (width < 1 || height < 1)
+    throw Error("image size must be at least 1x1");
+  if (samplesPerRay < 1)
+    throw Error("samples per ray must be at least 1");
+  const double lattice = double(width) * double(height) * double(samplesPerRay);
+  if (lattice > double(std::numeric_limits<std::uint32_t>::max()))
+    throw Error("width x height x samples per ray is " + std::to_string(lattice) +
+      ", more than 2^32 lattice samples; lower the image size or the samples per ray");
+  if (!(camera.ViewAngle > 0.0 && camera.ViewAngle < 180.0))
+    throw Error("camera view angle must be between 0 and 180 degrees");
+
+  SampleLattice l;
+  l.Width = width;
+  l.Height = height;
+  l.SamplesPerRay = samplesPerRay;
+  l.Eye = camera.Position;
+  const Vec3 towards = camera.FocalPoint - camera.Position;
+  if (Length(towards) == 0.0)
+    throw Error("camera position and focal point coincide; move the camera");
+  l.Forward = Normalized(towards);
+  l.Right = Cross(l.Forward, camera.ViewUp);
+  if (Length(l.Right) < 1e-12 * Length(camera.ViewUp) || Length(camera.ViewUp) == 0.0)
+    throw Error("camera view up is parallel to the view direction; choose another view up");
+  l.Right = Normalized(l.Right);
+  l.Up = Cross(l.Right, l.Forward);
+  l.TanHalfHeight = std::tan(0.5 * camera.ViewAngle * M_PI / 180.0);
+  l.TanHalfWidth = l.TanHalfHeight * double(width) / double(height);
+
+  double zmin = std::numeric_limits<double>::max();
+  double zmax = -std::numeric_limits<double>::max();
+  for (int c = 0; c < 8; ++c)
+  {
+    const Vec3 corner{ bounds[(c & 1) ? 1 : 0], bounds[(c & 2) ? 3 : 2], bounds[(c & 4) ? 5 : 4] };
+    const double z = Dot(corner - l.Eye, l.Forward);
+    zmin = std::min(zmin, z);
+    zmax = std::max(zmax, z);
+  }
+  const double diagonal =
+    Length(Vec3{ bounds[1] - bounds[0], bounds[3] - bounds[2], bounds[5] - bounds[4] });
+  const double scale = diagonal > 0 ? diagonal : 1.0;
+  // In front of the eye only: with the camera inside the data the lattice starts just ahead.
+  const double nearest = 1e-3 * scale;
+  zmin = std::max(zmin, nearest);
+  if (!(zmax > zmin))
+    zmax = zmin + scale; // all data behind the eye: an empty but valid lattice
+  l.Near = zmin;
+  l.Step = (zmax - zmin) / samplesPerRay;
+  return l;
+}
+
+void SampleLattice::DepthIndexRange(double zmin, double zmax, int& first, int& last) const
+{
+  const double a = std::ceil((zmin - this->Near) / this->Step - 0.5);
+  const double b = std::floor((zmax - this->Near) / this->Step - 0.5);
+  // Clamped before the conversion: an unbounded ray interval gives infinite a or b.
+  first = int(std::min(std::max(a, 0.0), double(this->SamplesPerRay)));
+  last = int(std::max(std::min(b, double(this->SamplesPerRay - 1)), -1.0));
+  if (std::isnan(a) || std::isnan(b))
+  {
+    first = 0;
+    last = -1;
+  }
+}
+
+} // namespace hvr

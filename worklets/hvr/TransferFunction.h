@@ -1,0 +1,104 @@
+// SPDX-FileCopyrightText: HVR developers
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+// Transfer function: a colour map and a piecewise-linear opacity function over the scalar, plus
+// an opacity unit distance with VTK's meaning (ScalarOpacityUnitDistance): an opacity a holds for
+// a sample spacing equal to the unit distance, and a spacing d gets 1 - (1 - a)^(d / unit).
+//
+// The renderer reads it through a table of TableSize entries over the global scalar range. Each
+// entry holds the colour and log2(1 - a); both are interpolated linearly between entries, so an
+// interval of the scalar maps to zero opacity exactly when every table entry it touches does,
+// which is what cell culling tests.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace hvr
+{
+
+struct ColorPoint
+{
+  double X, R, G, B;
+};
+
+struct OpacityPoint
+{
+  double X, A;
+};
+
+/// The paper's five opacity settings (Fig. 4).
+enum class OpacityPreset
+{
+  AlmostTransparent,
+  Light,
+  Middle,
+  Dense,
+  NearlyOpaque
+};
+
+OpacityPreset ParseOpacityPreset(const std::string& name);
+const char* OpacityPresetName(OpacityPreset preset);
+
+struct TransferFunction
+{
+  std::vector<ColorPoint> Colors;       ///< sorted by X, in data units
+  std::vector<OpacityPoint> Opacities;  ///< sorted by X, in data units, A in [0, 1]
+  double UnitDistance = 0.0;            ///< 0 = automatic: data bounds diagonal / 500
+
+  void EvaluateColor(double x, double rgb[3]) const;
+  double EvaluateOpacity(double x) const;
+
+  /// ParaView's default "Cool to Warm" map (interpolated here in RGB) and an opacity ramp from
+  /// zero at 10% of the range to the preset's peak at the top, over [minimum, maximum].
+  static TransferFunction MakePreset(OpacityPreset preset, double minimum, double maximum);
+
+  /// Stretches the control points of both functions from their own range to [minimum, maximum],
+  /// as ParaView does when it applies a colour-map preset to an array.
+  void RescaleTo(double minimum, double maximum);
+
+  /// Throws hvr::Error naming the problem (no points, unsorted, out-of-range values).
+  void Validate() const;
+};
+
+class TransferFunctionTable
+{
+public:
+  static constexpr int TableSize = 1024;
+
+  TransferFunctionTable() = default;
+  /// range: global scalar range of the data; unitDistance > 0 in world units.
+  TransferFunctionTable(const TransferFunction& function, float minimum, float maximum,
+    double unitDistance);
+
+  /// Colour and log2(1 - opacity) of a scalar value.
+  void Lookup(float value, float& r, float& g, float& b, float& logTransparency) const
+  {
+    float t = (value - this->Minimum) * this->InverseStep;
+    t = t < 0.f ? 0.f : (t > float(TableSize - 1) ? float(TableSize - 1) : t);
+    int i = int(t);
+    i = i > TableSize - 2 ? TableSize - 2 : i;
+    const float w = t - float(i);
+    const float* e = &this->Entries[4 * i];
+    r = e[0] + w * (e[4] - e[0]);
+    g = e[1] + w * (e[5] - e[1]);
+    b = e[2] + w * (e[6] - e[2]);
+    logTransparency = e[3] + w * (e[7] - e[3]);
+  }
+
+  /// True when every scalar in [low, high] maps to zero opacity.
+  bool IsTransparent(float low, float high) const;
+
+  double GetUnitDistance() const { return this->UnitDistance; }
+
+private:
+  float Minimum = 0.f;
+  float InverseStep = 0.f;
+  double UnitDistance = 1.0;
+  std::vector<float> Entries;           // 4 per entry
+  std::vector<std::int32_t> OpaquePrefix; // OpaquePrefix[i] = entries in [0, i) with opacity > 0
+  int Index(float value) const;
+};
+
+} // namespace hvr

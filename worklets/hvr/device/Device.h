@@ -1,0 +1,172 @@
+// SPDX-FileCopyrightText: HVR developers
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+// The device layer: the few data-parallel primitives the worklets need (parallel for, exclusive
+// scan, sort by key, per-thread scratch, thread-count control), on two device adapters chosen at
+// run time. Tbb is the default; Serial runs the same worklets in index order, for debugging and
+// for checking that the parallel device gives the same answer.
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <oneapi/tbb/enumerable_thread_specific.h>
+#include <oneapi/tbb/global_control.h>
+#include <oneapi/tbb/info.h>
+#include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/task_arena.h>
+
+namespace hvr
+{
+namespace device
+{
+
+enum class DeviceAdapter
+{
+  Tbb,
+  Serial
+};
+
+/// Parses "tbb" or "serial"; throws hvr::Error on anything else.
+DeviceAdapter ParseDeviceAdapter(const std::string& name);
+const char* DeviceAdapterName(DeviceAdapter device);
+
+/// Caps the number of TBB worker threads while alive (0 = no cap). Serial ignores it.
+class ScopedThreadLimit
+{
+public:
+  explicit ScopedThreadLimit(int threads);
+
+private:
+  std::unique_ptr<oneapi::tbb::global_control> Control;
+};
+
+/// Number of threads the Tbb device will use now.
+int MaximumConcurrency();
+
+/// Scratch memory owned by one thread at a time (a tile's sample buffer, for example).
+template <typename T>
+class ThreadLocal
+{
+public:
+  T& Local() { return this->Storage.local(); }
+  template <typename Function>
+  void ForEach(Function&& function)
+  {
+    for (T& item : this->Storage)
+    {
+      function(item);
+    }
+  }
+
+private:
+  oneapi::tbb::enumerable_thread_specific<T> Storage;
+};
+
+/// Launches worklets onto the device it was made for.
+class Invoker
+{
+public:
+  explicit Invoker(DeviceAdapter device = DeviceAdapter::Tbb)
+    : Device(device)
+  {
+  }
+
+  DeviceAdapter GetDevice() const { return this->Device; }
+
+  /// Calls worklet(i) for every i in [0, count). Grain is the smallest chunk a thread takes;
+  /// use 1 for items of very unequal cost (image tiles).
+  template <typename Worklet>
+  void operator()(std::size_t count, const Worklet& worklet, std::size_t grain = 256) const
+  {
+    if (this->Device == DeviceAdapter::Serial || count <= 1)
+    {
+      for (std::size_t i = 0; i < count; ++i)
+      {
+        worklet(i);
+      }
+      return;
+    }
+    auto body = [&worklet](const oneapi::tbb::blocked_range<std::size_t>& range) {
+      for (std::size_t i = range.begin(); i != range.end(); ++i)
+      {
+        worklet(i);
+      }
+    };
+    if (grain <= 1)
+    {
+      oneapi::tbb::parallel_for(oneapi::tbb::blocked_range<std::size_t>(0, count, 1), body,
+        oneapi::tbb::simple_partitioner());
+    }
+    else
+    {
+      oneapi::tbb::parallel_for(oneapi::tbb::blocked_range<std::size_t>(0, count, grain), body);
+    }
+  }
+
+  /// offsets[i] = sum of counts[0..i); returns the total. Count-then-fill for variable-sized
+  /// output, like Viskores' ScatterCounting.
+  template <typename T>
+  T ExclusiveScan(const std::vector<T>& counts, std::vector<T>& offsets) const
+  {
+    offsets.resize(counts.size());
+    // A scan is memory bound; the serial loop is as fast as two threads on these sizes.
+    T total = 0;
+    for (std::size_t i = 0; i < counts.size(); ++i)
+    {
+      offsets[i] = total;
+      total += counts[i];
+    }
+    return total;
+  }
+
+  /// Stable sort of values by unsigned integer keys (LSD radix sort, 8 bits a pass, skipping
+  /// passes above the largest key). keys and values are permuted together.
+  template <typename Key, typename Value>
+  void SortByKey(std::vector<Key>& keys, std::vector<Value>& values) const
+  {
+    static_assert(std::is_unsigned<Key>::value, "SortByKey takes unsigned integer keys");
+    const std::size_t n = keys.size();
+    if (n < 2)
+    {
+      return;
+    }
+    Key largest = 0;
+    for (Key key : keys)
+    {
+      largest = std::max(largest, key);
+    }
+    std::vector<Key> keysOut(n);
+    std::vector<Value> valuesOut(n);
+    for (unsigned shift = 0; shift < 8 * sizeof(Key) && (largest >> shift) != 0; shift += 8)
+    {
+      std::size_t histogram[257] = {};
+      for (std::size_t i = 0; i < n; ++i)
+      {
+        ++histogram[((keys[i] >> shift) & 0xFF) + 1];
+      }
+      for (int b = 0; b < 256; ++b)
+      {
+        histogram[b + 1] += histogram[b];
+      }
+      for (std::size_t i = 0; i < n; ++i)
+      {
+        const std::size_t slot = histogram[(keys[i] >> shift) & 0xFF]++;
+        keysOut[slot] = keys[i];
+        valuesOut[slot] = values[i];
+      }
+      keys.swap(keysOut);
+      values.swap(valuesOut);
+    }
+  }
+
+private:
+  DeviceAdapter Device;
+};
+
+} // namespace device
+} // namespace hvr
