@@ -1,0 +1,40 @@
+# SPDX-FileCopyrightText: HVR developers
+# SPDX-License-Identifier: BSD-3-Clause
+# The two set-up commands: `make demo` and `make test`. Both install what is missing (Debian
+# packages, data), configure and build with two jobs, then run.
+BUILD ?= build
+JOBS ?= 2
+RANKS ?= 2
+MPIEXEC = mpiexec --oversubscribe $(if $(filter 0,$(shell id -u)),--allow-run-as-root,)
+
+.PHONY: all deps configure build demo test bench-core bench-mpi clean
+
+all: build
+
+deps:
+	@scripts/install-deps.sh
+
+$(BUILD)/CMakeCache.txt: | deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
+
+configure: $(BUILD)/CMakeCache.txt
+
+build: deps configure
+	cmake --build $(BUILD) -j$(JOBS)
+
+demo: build
+	$(MPIEXEC) -n $(RANKS) $(BUILD)/bin/hvr-render --mode hybrid --output hvr-demo.png \
+	  --timings hvr-demo-timings.json
+	@echo "wrote hvr-demo.png and hvr-demo-timings.json"
+
+test: build
+	cd $(BUILD) && ctest --output-on-failure -j1
+
+bench-core: build
+	$(BUILD)/bin/hvr-bench-core --output bench-core.json
+
+bench-mpi: build
+	scripts/bench-mpi.sh $(BUILD) bench-mpi.json
+
+clean:
+	rm -rf $(BUILD)

@@ -1,0 +1,18 @@
+# SPDX-FileCopyrightText: HVR developers
+# SPDX-License-Identifier: BSD-3-Clause
+add_library(hvrXMLReparseFix SHARED xmlfix/hvrXMLReparseFix.c)
+target_link_libraries(hvrXMLReparseFix PRIVATE ${CMAKE_DL_LIBS})
+
+add_library(hvrInput STATIC hvrInput.cxx)
+target_include_directories(hvrInput PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hvrInput PUBLIC HVR::Filters VTK::IOImage VTK::IOXML VTK::IOExodus
+  VTK::IOLegacy VTK::FiltersExtraction VTK::ImagingCore)
+
+add_executable(hvr-render hvr-render.cxx)
+# hvrXMLReparseFix first, so its expat wrappers come before libexpat in symbol lookup.
+target_link_libraries(hvr-render PRIVATE hvrXMLReparseFix hvrInput VTK::ParallelMPI VTK::IOImage
+  MPI::MPI_CXX)
+target_link_options(hvr-render PRIVATE "LINKER:--no-as-needed")
+target_compile_definitions(hvr-render PRIVATE HVR_DATA_DIR="${HVR_DATA_DIR}")
+vtk_module_autoinit(TARGETS hvr-render hvrInput MODULES VTK::IOImage VTK::IOXML VTK::IOExodus
+  VTK::IOLegacy VTK::ParallelMPI)

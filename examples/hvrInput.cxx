@@ -1,0 +1,184 @@
+// SPDX-FileCopyrightText: HVR developers
+// SPDX-License-Identifier: BSD-3-Clause
+#include "hvrInput.h"
+
+#include "hvrDataSetToTetrahedra.h"
+
+#include "hvr/Error.h"
+
+#include <vtkCellData.h>
+#include <vtkDataSetReader.h>
+#include <vtkExodusIIReader.h>
+#include <vtkExtractCells.h>
+#include <vtkExtractVOI.h>
+#include <vtkIdList.h>
+#include <vtkImageData.h>
+#include <vtkNIFTIImageReader.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkXMLImageDataReader.h>
+#include <vtkXMLPUnstructuredGridReader.h>
+#include <vtkXMLUnstructuredGridReader.h>
+
+#include <algorithm>
+#include <fstream>
+#include <numeric>
+#include <random>
+
+namespace hvr
+{
+
+Decomposition ParseDecomposition(const std::string& name)
+{
+  if (name == "contiguous")
+    return Decomposition::Contiguous;
+  if (name == "round-robin")
+    return Decomposition::RoundRobin;
+  if (name == "spatial")
+    return Decomposition::Spatial;
+  if (name == "random")
+    return Decomposition::Random;
+  throw Error("unknown decomposition '" + name + "': use contiguous, round-robin, spatial or random");
+}
+
+namespace
+{
+bool EndsWith(const std::string& s, const std::string& suffix)
+{
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+template <typename Reader>
+vtkSmartPointer<vtkDataObject> ReadWith(const std::string& path)
+{
+  vtkNew<Reader> reader;
+  reader->SetFileName(path.c_str());
+  reader->Update();
+  return reader->GetOutputDataObject(0);
+}
+} // namespace
+
+vtkSmartPointer<vtkDataObject> ReadInput(
+  const std::string& given, const std::string& dataDirectory, int stride, int rank, int ranks)
+{
+  const bool builtin = given.empty();
+  const std::string path = builtin ? dataDirectory + "/ch2better.nii.gz" : given;
+  if (!std::ifstream(path))
+    throw Error("cannot read '" + path + "'" +
+      (builtin ? std::string("; run scripts/fetch-data.sh (make demo does) to fetch the built-in "
+                             "data")
+               : std::string("; check the path")));
+  vtkSmartPointer<vtkDataObject> data;
+  if (EndsWith(path, ".nii") || EndsWith(path, ".nii.gz"))
+  {
+    data = ReadWith<vtkNIFTIImageReader>(path);
+    if (stride > 1)
+    {
+      vtkNew<vtkExtractVOI> subsample;
+      subsample->SetInputData(data);
+      subsample->SetSampleRate(stride, stride, stride);
+      subsample->Update();
+      data = subsample->GetOutputDataObject(0);
+    }
+  }
+  else if (EndsWith(path, ".vtu"))
+    data = ReadWith<vtkXMLUnstructuredGridReader>(path);
+  else if (EndsWith(path, ".vti"))
+    data = ReadWith<vtkXMLImageDataReader>(path);
+  else if (EndsWith(path, ".vtk"))
+    data = ReadWith<vtkDataSetReader>(path);
+  else if (EndsWith(path, ".pvtu"))
+  {
+    vtkNew<vtkXMLPUnstructuredGridReader> reader;
+    reader->SetFileName(path.c_str());
+    reader->UpdatePiece(rank, ranks, 0);
+    data = reader->GetOutputDataObject(0);
+  }
+  else if (EndsWith(path, ".ex2") || EndsWith(path, ".exo") || EndsWith(path, ".e"))
+  {
+    vtkNew<vtkExodusIIReader> reader;
+    reader->SetFileName(path.c_str());
+    reader->UpdateInformation();
+    reader->SetAllArrayStatus(vtkExodusIIReader::NODAL, 1);
+    reader->SetAllArrayStatus(vtkExodusIIReader::ELEM_BLOCK_ELEM_CONN, 1);
+    reader->SetAllArrayStatus(vtkExodusIIReader::ELEM_BLOCK, 1);
+    reader->Update();
+    data = reader->GetOutputDataObject(0);
+  }
+  else
+    throw Error("unknown input format '" + path +
+      "': use .vtu, .pvtu, .vtk, .vti, .nii, .nii.gz or .ex2");
+  if (!data)
+    throw Error("reading '" + path + "' gave no data");
+  return data;
+}
+
+vtkSmartPointer<vtkDataObject> DecomposeInput(vtkDataObject* data, const std::string& arrayName,
+  Decomposition decomposition, int rank, int ranks)
+{
+  ScalarSelection selection;
+  selection.Name = arrayName;
+  vtkSmartPointer<vtkUnstructuredGrid> tets;
+  tets.TakeReference(NewTetrahedralGrid(data, selection));
+  if (ranks == 1)
+    return tets;
+  const vtkIdType n = tets->GetNumberOfCells();
+  std::vector<int> owner(n);
+  switch (decomposition)
+  {
+    case Decomposition::Contiguous:
+      for (vtkIdType i = 0; i < n; ++i)
+        owner[i] = int(i * ranks / std::max<vtkIdType>(n, 1));
+      break;
+    case Decomposition::RoundRobin:
+      for (vtkIdType i = 0; i < n; ++i)
+        owner[i] = int(i % ranks);
+      break;
+    case Decomposition::Random:
+    {
+      std::mt19937_64 random(20190901);
+      for (vtkIdType i = 0; i < n; ++i)
+        owner[i] = int(random() % std::uint64_t(ranks));
+      break;
+    }
+    case Decomposition::Spatial:
+    {
+      double b[6];
+      tets->GetBounds(b);
+      int axis = 0;
+      for (int a = 1; a < 3; ++a)
+        if (b[2 * a + 1] - b[2 * a] > b[2 * axis + 1] - b[2 * axis])
+          axis = a;
+      std::vector<double> centre(n);
+      vtkNew<vtkIdList> ids;
+      for (vtkIdType i = 0; i < n; ++i)
+      {
+        tets->GetCellPoints(i, ids);
+        double sum = 0;
+        for (vtkIdType k = 0; k < ids->GetNumberOfIds(); ++k)
+          sum += tets->GetPoint(ids->GetId(k))[axis];
+        centre[i] = sum / ids->GetNumberOfIds();
+      }
+      std::vector<vtkIdType> order(n);
+      std::iota(order.begin(), order.end(), 0);
+      std::stable_sort(order.begin(), order.end(),
+        [&](vtkIdType a, vtkIdType c) { return centre[a] < centre[c]; });
+      for (vtkIdType i = 0; i < n; ++i)
+        owner[order[i]] = int(i * ranks / n);
+      break;
+    }
+  }
+  vtkNew<vtkIdList> mine;
+  for (vtkIdType i = 0; i < n; ++i)
+    if (owner[i] == rank)
+      mine->InsertNextId(i);
+  vtkNew<vtkExtractCells> extract;
+  extract->SetInputData(tets);
+  extract->SetCellList(mine);
+  extract->Update();
+  vtkSmartPointer<vtkDataObject> piece = extract->GetOutputDataObject(0);
+  return piece;
+}
+
+} // namespace hvr

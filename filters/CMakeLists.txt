@@ -1,0 +1,8 @@
+# SPDX-FileCopyrightText: HVR developers
+# SPDX-License-Identifier: BSD-3-Clause
+vtk_module_add_module(HVR::Filters
+  CLASSES vtkHybridVolumeRenderer
+  SOURCES hvrDataSetToTetrahedra.cxx hvrDistributedRender.cxx hvrExchange.cxx
+          hvrTransferFunctionIO.cxx
+  HEADERS hvrDataSetToTetrahedra.h hvrDistributedRender.h hvrExchange.h hvrTransferFunctionIO.h)
+vtk_module_link(HVR::Filters PUBLIC hvrWorklets)

@@ -1,0 +1,45 @@
+// SPDX-FileCopyrightText: HVR developers
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+// VTK data to the tetrahedra the kernels sample.
+//
+// Tetrahedra pass through. Hexahedra, voxels and wedges are split about their centroid: each
+// quadrilateral face is cut along the diagonal through its lexicographically smallest vertex (by
+// coordinates, so both cells sharing a face, on any rank, cut it alike and no crack opens) and
+// each resulting triangle forms a tetrahedron with the centroid, whose scalar is the mean of the
+// cell's. Pyramids cut their base the same way into two tetrahedra. Structured grids (image,
+// rectilinear, structured) split every cell into the six tetrahedra around the diagonal from its
+// (i, j, k) corner to its (i + 1, j + 1, k + 1) corner, the same split in every cell.
+
+#include "hvrFiltersModule.h"
+
+#include "hvr/TetMesh.h"
+
+#include <string>
+
+class vtkDataObject;
+class vtkDataSet;
+class vtkUnstructuredGrid;
+
+namespace hvr
+{
+
+struct ScalarSelection
+{
+  std::string Name;       ///< empty: the active point scalars, else the first 1-component array
+  bool PreferCells = false; ///< look for Name in cell data first
+};
+
+/// Appends the tetrahedra of every leaf of data (a vtkDataSet or a composite of them) to mesh.
+/// Throws hvr::Error naming the cell type or array that cannot be taken. Returns the name of the
+/// array used (empty when there were no cells at all).
+HVRFILTERS_EXPORT std::string AppendTetrahedra(
+  vtkDataObject* data, const ScalarSelection& selection, TetMeshData& mesh);
+
+/// The tetrahedra of a data set as a vtkUnstructuredGrid of VTK_TETRA cells with the scalar as
+/// its point (or cell) array of the same name: what the decompositions split.
+HVRFILTERS_EXPORT vtkUnstructuredGrid* NewTetrahedralGrid(
+  vtkDataObject* data, const ScalarSelection& selection);
+
+} // namespace hvr

@@ -1,0 +1,188 @@
+// SPDX-FileCopyrightText: HVR developers
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+// Distributed hybrid volume rendering (Binyahib et al.): each rank assesses its cells, samples the
+// small ones into partial composites (object order), sends partial composites and large cells to
+// the owners of the image tiles they fall in (direct send), samples the large cells it received
+// over its tile (image order), composites its tile, and rank 0 gathers the image.
+//
+// Output: on rank 0 a vtkImageData of ImageSize with point arrays "RGBA" (unsigned char, the
+// scalars) and "RGBAFloat" (float, premultiplied by nothing: colour over the background); on the
+// other ranks an empty image with the same whole extent. Field data holds the timing table: for
+// each metric of TimingMetricNames() one double per rank, and for each phase its load imbalance
+// T_slowest / mean(T) (paper 5.4).
+
+#include "hvrFiltersModule.h"
+
+#include <vtkImageAlgorithm.h>
+
+#include <string>
+
+class vtkCamera;
+class vtkColorTransferFunction;
+class vtkMultiProcessController;
+class vtkPiecewiseFunction;
+
+class HVRFILTERS_EXPORT vtkHybridVolumeRenderer : public vtkImageAlgorithm
+{
+public:
+  static vtkHybridVolumeRenderer* New();
+  vtkTypeMacro(vtkHybridVolumeRenderer, vtkImageAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  enum Modes
+  {
+    OBJECT_ORDER = 0,
+    IMAGE_ORDER = 1,
+    HYBRID = 2
+  };
+  enum CameraModes
+  {
+    CAMERA_EXPLICIT = 0,
+    CAMERA_ZOOM_OUT = 1,
+    CAMERA_MID_ZOOM = 2,
+    CAMERA_ZOOM_IN = 3,
+    CAMERA_INSIDE = 4
+  };
+  enum Devices
+  {
+    DEVICE_TBB = 0,
+    DEVICE_SERIAL = 1
+  };
+
+  ///@{
+  /// Object order, image order or hybrid (default HYBRID).
+  vtkSetClampMacro(Mode, int, OBJECT_ORDER, HYBRID);
+  vtkGetMacro(Mode, int);
+  ///@}
+
+  ///@{
+  /// Cells with fewer estimated samples are small (object order); used in HYBRID mode.
+  /// Default 64 (docs/performance.md says why).
+  vtkSetClampMacro(SmallCellThreshold, double, 1.0, VTK_DOUBLE_MAX);
+  vtkGetMacro(SmallCellThreshold, double);
+  ///@}
+
+  ///@{
+  /// Depth samples along every ray, over the depth range of the data's bounds. Default 1000.
+  vtkSetClampMacro(SamplesPerRay, int, 1, 100000);
+  vtkGetMacro(SamplesPerRay, int);
+  ///@}
+
+  ///@{
+  /// Output image size in pixels. Default 512 x 512.
+  vtkSetVector2Macro(ImageSize, int);
+  vtkGetVector2Macro(ImageSize, int);
+  ///@}
+
+  ///@{
+  /// CAMERA_EXPLICIT uses the camera values below; the others are the paper's presets computed
+  /// from the data bounds. Default CAMERA_MID_ZOOM.
+  vtkSetClampMacro(CameraMode, int, CAMERA_EXPLICIT, CAMERA_INSIDE);
+  vtkGetMacro(CameraMode, int);
+  ///@}
+
+  ///@{
+  /// The explicit camera. Defaults: position (0, 0, 1), focal point (0, 0, 0), view up (0, 1, 0),
+  /// view angle 30 degrees (vertical, as vtkCamera).
+  vtkSetVector3Macro(CameraPosition, double);
+  vtkGetVector3Macro(CameraPosition, double);
+  vtkSetVector3Macro(CameraFocalPoint, double);
+  vtkGetVector3Macro(CameraFocalPoint, double);
+  vtkSetVector3Macro(CameraViewUp, double);
+  vtkGetVector3Macro(CameraViewUp, double);
+  vtkSetClampMacro(CameraViewAngle, double, 0.01, 179.0);
+  vtkGetMacro(CameraViewAngle, double);
+  ///@}
+
+  /// Copies a vtkCamera's position, focal point, view up and view angle and switches to
+  /// CAMERA_EXPLICIT.
+  void SetCamera(vtkCamera* camera);
+
+  ///@{
+  /// The transfer function, as VTK's volume mappers take it. When null (default), the colour map
+  /// is ColorMapPresetFile's or ParaView's Cool to Warm, and the opacity is OpacityPreset's.
+  virtual void SetColorTransferFunction(vtkColorTransferFunction*);
+  vtkGetObjectMacro(ColorTransferFunction, vtkColorTransferFunction);
+  virtual void SetScalarOpacity(vtkPiecewiseFunction*);
+  vtkGetObjectMacro(ScalarOpacity, vtkPiecewiseFunction);
+  ///@}
+
+  ///@{
+  /// One of the paper's opacity settings, 0 almost transparent .. 4 nearly opaque. Default 2
+  /// (middle).
+  vtkSetClampMacro(OpacityPreset, int, 0, 4);
+  vtkGetMacro(OpacityPreset, int);
+  ///@}
+
+  ///@{
+  /// A ParaView colour-map preset JSON file (Export preset), stretched to the data range. Default
+  /// empty (none).
+  vtkSetStdStringFromCharMacro(ColorMapPresetFile);
+  vtkGetCharFromStdStringMacro(ColorMapPresetFile);
+  ///@}
+
+  ///@{
+  /// Opacities hold for this sample spacing, as vtkVolumeProperty's ScalarOpacityUnitDistance.
+  /// Default 0: automatic, the data bounds' diagonal / 500.
+  vtkSetClampMacro(OpacityUnitDistance, double, 0.0, VTK_DOUBLE_MAX);
+  vtkGetMacro(OpacityUnitDistance, double);
+  ///@}
+
+  ///@{
+  /// Device adapter of the kernels (default DEVICE_TBB) and its thread count (default 0: all).
+  vtkSetClampMacro(Device, int, DEVICE_TBB, DEVICE_SERIAL);
+  vtkGetMacro(Device, int);
+  vtkSetClampMacro(NumberOfThreads, int, 0, 4096);
+  vtkGetMacro(NumberOfThreads, int);
+  ///@}
+
+  ///@{
+  /// Background colour and opacity behind the volume. Default (0, 0, 0, 1).
+  vtkSetVector4Macro(Background, double);
+  vtkGetVector4Macro(Background, double);
+  ///@}
+
+  ///@{
+  /// The controller whose ranks share the work. Default: the global controller, or a single
+  /// process when there is none.
+  virtual void SetController(vtkMultiProcessController*);
+  vtkGetObjectMacro(Controller, vtkMultiProcessController);
+  ///@}
+
+  /// The names of the per-rank metrics in the output's field data, in their order.
+  static const char* const* TimingMetricNames(int& count);
+
+protected:
+  vtkHybridVolumeRenderer();
+  ~vtkHybridVolumeRenderer() override;
+
+  int FillInputPortInformation(int port, vtkInformation* info) override;
+  int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  int Mode = HYBRID;
+  double SmallCellThreshold = 64.0;
+  int SamplesPerRay = 1000;
+  int ImageSize[2] = { 512, 512 };
+  int CameraMode = CAMERA_MID_ZOOM;
+  double CameraPosition[3] = { 0, 0, 1 };
+  double CameraFocalPoint[3] = { 0, 0, 0 };
+  double CameraViewUp[3] = { 0, 1, 0 };
+  double CameraViewAngle = 30.0;
+  vtkColorTransferFunction* ColorTransferFunction = nullptr;
+  vtkPiecewiseFunction* ScalarOpacity = nullptr;
+  int OpacityPreset = 2;
+  std::string ColorMapPresetFile;
+  double OpacityUnitDistance = 0.0;
+  int Device = DEVICE_TBB;
+  int NumberOfThreads = 0;
+  double Background[4] = { 0, 0, 0, 1 };
+  vtkMultiProcessController* Controller = nullptr;
+
+private:
+  vtkHybridVolumeRenderer(const vtkHybridVolumeRenderer&) = delete;
+  void operator=(const vtkHybridVolumeRenderer&) = delete;
+};
