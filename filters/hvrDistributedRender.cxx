@@ -162,10 +162,14 @@ Image RenderDistributed(vtkMultiProcessController* controller, const device::Inv
   std::vector<PartialComposite>().swap(partials);
   std::vector<PartialComposite> tilePartials = exchange.Exchange(packed, counts, partialCounters);
   std::vector<PartialComposite>().swap(packed);
-  const std::vector<LargeCellRecord> outgoingCells =
-    PackLargeCells(mesh, assessment, large, tiling, counts);
-  const TetMeshData received =
-    UnpackLargeCells(exchange.Exchange(outgoingCells, counts, cellCounters));
+  // With one rank every large cell stays, and is sampled from the mesh itself.
+  const bool alone = ranks == 1;
+  TetMeshData received;
+  if (alone)
+    cellCounters.Sent = cellCounters.Received = large.size();
+  else
+    received = UnpackLargeCells(exchange.Exchange(
+      PackLargeCells(mesh, assessment, large, tiling, counts), counts, cellCounters));
   v[F::ExchangeSeconds] = Since(t);
   v[F::PartialCompositesSent] = double(partialCounters.Sent);
   v[F::PartialCompositesReceived] = double(partialCounters.Received);
@@ -177,13 +181,14 @@ Image RenderDistributed(vtkMultiProcessController* controller, const device::Inv
 
   // 4. Image-order sampling of the received large cells, over this rank's tile only.
   t = Clock::now();
-  const TetMesh receivedMesh = received.View();
+  const TetMesh receivedMesh = alone ? mesh : received.View();
   const CellAssessment receivedAssessment =
-    AssessAllCells(invoker, receivedMesh, lattice, table, 1.0);
+    alone ? CellAssessment() : AssessAllCells(invoker, receivedMesh, lattice, table, 1.0);
+  const CellAssessment& largeAssessment = alone ? assessment : receivedAssessment;
   SamplingCounters imageOrder;
   std::vector<PartialComposite> largePartials = SampleCellsInWindow(invoker, receivedMesh,
-    receivedAssessment.Select(invoker, CellClass::Large), receivedAssessment.Footprints.data(),
-    lattice, table, tile, imageOrder);
+    alone ? large : receivedAssessment.Select(invoker, CellClass::Large),
+    largeAssessment.Footprints.data(), lattice, table, tile, imageOrder);
   const double imageOrderWall = Since(t);
   report(0.9);
 

@@ -1,0 +1,152 @@
+// SPDX-FileCopyrightText: HVR developers
+// SPDX-License-Identifier: BSD-3-Clause
+// Run under mpiexec at 1, 2, 3 and 4 ranks: the image on rank 0 equals the one-process image
+// (rendered on rank 0 alone with a dummy controller) and the counts are conserved.
+
+#include "FilterTestSupport.h"
+
+#include <gtest/gtest.h>
+
+#include <vtkDummyController.h>
+#include <vtkMPIController.h>
+#include <vtkUnstructuredGrid.h>
+
+#include <limits>
+
+using namespace hvr;
+using namespace hvr::test;
+
+namespace
+{
+vtkMultiProcessController* World()
+{
+  return vtkMultiProcessController::GetGlobalController();
+}
+int Rank()
+{
+  return World()->GetLocalProcessId();
+}
+int Ranks()
+{
+  return World()->GetNumberOfProcesses();
+}
+const double Infinity = std::numeric_limits<double>::infinity();
+
+/// Renders data split by decomposition over all ranks and compares with one process.
+void ExpectDistributedMatches(vtkDataObject* whole, const std::string& array,
+  Decomposition decomposition, Settings s, bool emptyLastRank = false)
+{
+  vtkSmartPointer<vtkDataObject> piece = DecomposeInput(
+    whole, array, decomposition, Rank(), emptyLastRank ? std::max(1, Ranks() - 1) : Ranks());
+  if (emptyLastRank && Ranks() > 1 && Rank() == Ranks() - 1)
+    piece = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  s.Array = array;
+  vtkNew<vtkDummyController> alone;
+  Rendered reference;
+  if (Rank() == 0)
+  {
+    reference = RunFilter(DecomposeInput(whole, array, decomposition, 0, 1), s, alone);
+    ASSERT_TRUE(reference.Ok) << reference.Error;
+  }
+  const Rendered r = RunFilter(piece, s);
+  ASSERT_TRUE(r.Ok) << r.Error;
+  if (Rank() != 0)
+    return;
+  EXPECT_LE(MaxDifference(r.Rgba, reference.Rgba), 1e-5);
+  EXPECT_GT(Total(reference.Rgba), 0.0);
+  // Conservation: every sample once; everything sent arrives.
+  EXPECT_EQ(r.Sum("Samples"), reference.Figure("Samples"));
+  EXPECT_EQ(r.Sum("PartialCompositesSent"), r.Sum("PartialCompositesReceived"));
+  EXPECT_EQ(r.Sum("LargeCellsSent"), r.Sum("ReceivedCells"));
+  EXPECT_EQ(r.Sum("BytesSent"), r.Sum("BytesReceived"));
+  EXPECT_EQ(r.Sum("SmallCells") + r.Sum("LargeCells") + r.Sum("CulledCells"),
+    reference.Figure("SmallCells") + reference.Figure("LargeCells") +
+      reference.Figure("CulledCells"));
+  EXPECT_EQ(r.Figures->GetArray("Samples")->GetNumberOfTuples(), Ranks());
+}
+} // namespace
+
+TEST(Distributed, MriTetrahedraInterleavedAllModesAndThresholds)
+{
+  auto head = MriHead(10);
+  Settings s;
+  s.Width = 64;
+  s.Height = 48;
+  s.SamplesPerRay = 150;
+  for (int mode : { vtkHybridVolumeRenderer::OBJECT_ORDER, vtkHybridVolumeRenderer::IMAGE_ORDER })
+  {
+    s.Mode = mode;
+    ExpectDistributedMatches(head, "", Decomposition::RoundRobin, s);
+  }
+  s.Mode = vtkHybridVolumeRenderer::HYBRID;
+  for (double threshold : { 1.0, 8.0, 64.0, Infinity })
+  {
+    s.Threshold = threshold;
+    ExpectDistributedMatches(head, "", Decomposition::RoundRobin, s);
+  }
+}
+
+TEST(Distributed, FireRoomAllModesAndThresholds)
+{
+  auto fire = FireRoom();
+  Settings s;
+  for (int mode : { vtkHybridVolumeRenderer::OBJECT_ORDER, vtkHybridVolumeRenderer::IMAGE_ORDER })
+  {
+    s.Mode = mode;
+    ExpectDistributedMatches(fire, "t", Decomposition::Contiguous, s);
+  }
+  s.Mode = vtkHybridVolumeRenderer::HYBRID;
+  for (double threshold : { 1.0, 8.0, 64.0, Infinity })
+  {
+    s.Threshold = threshold;
+    ExpectDistributedMatches(fire, "t", Decomposition::RoundRobin, s);
+  }
+}
+
+TEST(Distributed, NonConvexAndRandomDomainsFromInside)
+{
+  auto head = MriHead(10);
+  Settings s;
+  s.Camera = vtkHybridVolumeRenderer::CAMERA_INSIDE;
+  s.Threshold = 16;
+  ExpectDistributedMatches(head, "", Decomposition::Spatial, s);
+  ExpectDistributedMatches(head, "", Decomposition::Random, s);
+}
+
+TEST(Distributed, OneRankWithNoCells)
+{
+  Settings s;
+  s.Threshold = 8;
+  ExpectDistributedMatches(FireRoom(), "t", Decomposition::RoundRobin, s, true);
+}
+
+TEST(Distributed, UnevenAndTinyImages)
+{
+  auto fire = FireRoom();
+  Settings s;
+  for (const auto& size : { std::pair<int, int>{ 97, 61 }, { 3, 2 }, { 1, 1 } })
+  {
+    s.Width = size.first;
+    s.Height = size.second;
+    ExpectDistributedMatches(fire, "t", Decomposition::Random, s);
+  }
+}
+
+int main(int argc, char* argv[])
+{
+  vtkNew<vtkMPIController> controller;
+  controller->Initialize(&argc, &argv);
+  vtkMultiProcessController::SetGlobalController(controller);
+  ::testing::InitGoogleTest(&argc, argv);
+  if (controller->GetLocalProcessId() != 0)
+  {
+    auto& listeners = ::testing::UnitTest::GetInstance()->listeners();
+    delete listeners.Release(listeners.default_result_printer());
+  }
+  int status = RUN_ALL_TESTS();
+  // Every rank exits with the worst status, so mpiexec fails when any rank failed.
+  int worst = 0;
+  controller->AllReduce(&status, &worst, 1, vtkCommunicator::MAX_OP);
+  controller->Finalize();
+  return worst;
+}

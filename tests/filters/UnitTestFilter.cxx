@@ -1,0 +1,264 @@
+// SPDX-FileCopyrightText: HVR developers
+// SPDX-License-Identifier: BSD-3-Clause
+// The filter in one process on the real data: modes, devices, structured vs tetrahedra, the
+// hexahedron split, the filter against the core renderer, and bad input.
+
+#include "FilterTestSupport.h"
+
+#include "hvr/RenderPipeline.h"
+#include "hvrTransferFunctionIO.h"
+
+#include <gtest/gtest.h>
+
+#include <vtkCellArray.h>
+#include <vtkColorTransferFunction.h>
+#include <vtkDummyController.h>
+#include <vtkExtractCells.h>
+#include <vtkFloatArray.h>
+#include <vtkIdList.h>
+#include <vtkImageData.h>
+#include <vtkPiecewiseFunction.h>
+#include <vtkPoints.h>
+#include <vtkUnstructuredGrid.h>
+
+#include <fstream>
+#include <limits>
+
+using namespace hvr;
+using namespace hvr::test;
+
+namespace
+{
+const double Infinity = std::numeric_limits<double>::infinity();
+
+vtkSmartPointer<vtkUnstructuredGrid> AsTetrahedra(vtkDataObject* data, const std::string& array = "")
+{
+  ScalarSelection selection;
+  selection.Name = array;
+  vtkSmartPointer<vtkUnstructuredGrid> grid;
+  grid.TakeReference(NewTetrahedralGrid(data, selection));
+  return grid;
+}
+
+void ExpectModesAgree(vtkDataObject* data, const std::string& array, int camera)
+{
+  Settings s;
+  s.Array = array;
+  s.Camera = camera;
+  s.Mode = vtkHybridVolumeRenderer::OBJECT_ORDER;
+  const Rendered reference = RunFilter(data, s);
+  ASSERT_TRUE(reference.Ok) << reference.Error;
+  ASSERT_GT(Total(reference.Rgba), 100.0);
+  const double samples = reference.Figure("Samples");
+  for (int mode : { vtkHybridVolumeRenderer::IMAGE_ORDER, vtkHybridVolumeRenderer::HYBRID })
+    for (double threshold : { 1.0, 8.0, 64.0, Infinity })
+    {
+      s.Mode = mode;
+      s.Threshold = threshold;
+      const Rendered r = RunFilter(data, s);
+      ASSERT_TRUE(r.Ok) << r.Error;
+      EXPECT_LE(MaxDifference(r.Rgba, reference.Rgba), 1e-5)
+        << "mode " << mode << " threshold " << threshold;
+      EXPECT_EQ(r.Figure("Samples"), samples);
+    }
+}
+} // namespace
+
+TEST(Modes, MriTetrahedraAllModesAndThresholdsAgree)
+{
+  ExpectModesAgree(AsTetrahedra(MriHead(8)), "", vtkHybridVolumeRenderer::CAMERA_MID_ZOOM);
+  ExpectModesAgree(AsTetrahedra(MriHead(8)), "", vtkHybridVolumeRenderer::CAMERA_INSIDE);
+}
+
+TEST(Modes, FireRoomAllModesAndThresholdsAgree)
+{
+  ExpectModesAgree(FireRoom(), "t", vtkHybridVolumeRenderer::CAMERA_MID_ZOOM);
+  ExpectModesAgree(FireRoom(), "t", vtkHybridVolumeRenderer::CAMERA_ZOOM_IN);
+}
+
+TEST(Devices, TbbAndSerialGiveTheSameImage)
+{
+  auto fire = FireRoom();
+  Settings s;
+  s.Array = "t";
+  for (double threshold : { 1.0, 64.0, Infinity })
+  {
+    s.Threshold = threshold;
+    s.Device = vtkHybridVolumeRenderer::DEVICE_TBB;
+    const Rendered tbb = RunFilter(fire, s);
+    s.Device = vtkHybridVolumeRenderer::DEVICE_SERIAL;
+    const Rendered serial = RunFilter(fire, s);
+    ASSERT_TRUE(tbb.Ok && serial.Ok);
+    EXPECT_EQ(MaxDifference(tbb.Rgba, serial.Rgba), 0.0);
+  }
+}
+
+TEST(Structured, ImageDataAndTheSameGridAsTetrahedraGiveTheSameImage)
+{
+  auto head = MriHead(8);
+  Settings s;
+  const Rendered structured = RunFilter(head, s);
+  const Rendered tetrahedra = RunFilter(AsTetrahedra(head), s);
+  ASSERT_TRUE(structured.Ok && tetrahedra.Ok);
+  EXPECT_GT(Total(structured.Rgba), 100.0);
+  EXPECT_EQ(MaxDifference(structured.Rgba, tetrahedra.Rgba), 0.0);
+}
+
+TEST(Hexahedra, CentroidSplitIsWatertightAndExactForALinearField)
+{
+  // The same 7^3 grid as image data (six tetrahedra a cell) and as voxels of an unstructured
+  // grid (twelve about the centroid): a linear field is reproduced exactly by both, so the
+  // images agree and both count the same samples.
+  vtkNew<vtkImageData> image;
+  image->SetDimensions(8, 8, 8);
+  image->SetSpacing(0.25, 0.3, 0.2);
+  image->SetOrigin(-1, -1, -0.7);
+  vtkNew<vtkFloatArray> field;
+  field->SetName("linear");
+  for (vtkIdType i = 0; i < image->GetNumberOfPoints(); ++i)
+  {
+    double p[3];
+    image->GetPoint(i, p);
+    field->InsertNextValue(float(p[0] + 2 * p[1] + 3 * p[2]));
+  }
+  image->GetPointData()->SetScalars(field);
+  vtkNew<vtkIdList> all;
+  for (vtkIdType c = 0; c < image->GetNumberOfCells(); ++c)
+    all->InsertNextId(c);
+  vtkNew<vtkExtractCells> voxels;
+  voxels->SetInputData(image);
+  voxels->SetCellList(all);
+  voxels->Update();
+  ASSERT_EQ(voxels->GetOutput()->GetCellType(0), VTK_VOXEL);
+  Settings s;
+  s.ConstantOpacity = 0.02; // nothing culled, so every sample inside the box counts
+  const Rendered a = RunFilter(image, s);
+  const Rendered b = RunFilter(voxels->GetOutput(), s);
+  ASSERT_TRUE(a.Ok && b.Ok);
+  EXPECT_EQ(a.Figure("Samples"), b.Figure("Samples"));
+  EXPECT_LE(MaxDifference(a.Rgba, b.Rgba), 1e-5);
+}
+
+TEST(Filter, DummyControllerMatchesTheCoreRenderer)
+{
+  auto fire = FireRoom();
+  Settings s;
+  s.Array = "t";
+  vtkNew<vtkDummyController> dummy;
+  vtkNew<vtkHybridVolumeRenderer> filter;
+  filter->SetController(dummy);
+  filter->SetInputData(fire);
+  filter->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "t");
+  filter->SetImageSize(s.Width, s.Height);
+  filter->SetSamplesPerRay(s.SamplesPerRay);
+  filter->SetOpacityPreset(s.Opacity);
+  filter->Update();
+  vtkDataArray* rgba = filter->GetOutput()->GetPointData()->GetArray("RGBAFloat");
+  ASSERT_NE(rgba, nullptr);
+
+  // The same settings through the kernels directly.
+  TetMeshData mesh;
+  ScalarSelection selection;
+  selection.Name = "t";
+  AppendTetrahedra(fire, selection, mesh);
+  double bounds[6];
+  mesh.View().Bounds(bounds);
+  float range[2];
+  mesh.View().ScalarRange(range);
+  const SampleLattice lattice = SampleLattice::Make(
+    MakePresetCamera(CameraPreset::MidZoom, bounds), s.Width, s.Height, s.SamplesPerRay, bounds);
+  const double diagonal = std::sqrt(std::pow(bounds[1] - bounds[0], 2) +
+    std::pow(bounds[3] - bounds[2], 2) + std::pow(bounds[5] - bounds[4], 2));
+  const TransferFunctionTable table(
+    TransferFunction::MakePreset(OpacityPreset::Dense, range[0], range[1]), range[0], range[1],
+    diagonal / 500.0);
+  RenderStatistics statistics;
+  const float background[4] = { 0, 0, 0, 1 };
+  const Image core = RenderSingleProcess(device::Invoker(), mesh.View(), lattice, table, 64.0,
+    background, statistics);
+  std::vector<float> fromFilter(rgba->GetNumberOfValues());
+  for (vtkIdType i = 0; i < rgba->GetNumberOfValues(); ++i)
+    fromFilter[i] = float(rgba->GetComponent(i / 4, int(i % 4)));
+  EXPECT_LE(MaxDifference(fromFilter, core.Rgba), 1e-6);
+  EXPECT_GT(Total(core.Rgba), 100.0);
+}
+
+TEST(TransferFunction, ParaViewPresetJsonIsReadAndStretched)
+{
+  const std::string path = "hvr-test-preset.json";
+  {
+    std::ofstream out(path);
+    out << R"([{"Name": "TwoTone", "ColorSpace": "RGB",
+      "RGBPoints": [0.0, 1.0, 0.0, 0.0, 10.0, 0.0, 0.0, 1.0],
+      "Points": [0.0, 0.0, 0.5, 0.0, 10.0, 0.8, 0.5, 0.0]}])";
+  }
+  vtkNew<vtkColorTransferFunction> colors;
+  vtkNew<vtkPiecewiseFunction> opacity;
+  ASSERT_TRUE(ReadColorMapPreset(path, "", 100.0, 200.0, colors, opacity));
+  double rgb[3];
+  colors->GetColor(150.0, rgb);
+  EXPECT_NEAR(rgb[0], 0.5, 1e-9);
+  EXPECT_NEAR(rgb[2], 0.5, 1e-9);
+  EXPECT_NEAR(opacity->GetValue(200.0), 0.8, 1e-9);
+  EXPECT_NEAR(opacity->GetValue(125.0), 0.2, 1e-9);
+  std::remove(path.c_str());
+}
+
+TEST(BadInput, ErrorsNameTheProblem)
+{
+  auto errorOf = [](vtkDataObject* data, const std::string& array = "") {
+    Settings s;
+    s.Array = array;
+    const Rendered r = RunFilter(data, s);
+    EXPECT_FALSE(r.Ok);
+    return r.Error;
+  };
+  auto has = [](const std::string& text, const std::string& part) {
+    return text.find(part) != std::string::npos;
+  };
+  // A quadratic tetrahedron.
+  vtkNew<vtkUnstructuredGrid> quadratic;
+  vtkNew<vtkPoints> points;
+  for (int i = 0; i < 10; ++i)
+    points->InsertNextPoint(i % 2, (i / 2) % 2, i / 4);
+  quadratic->SetPoints(points);
+  vtkIdType ids[10] = { 0, 1, 2, 3, 4, 5, 6, 7, 8, 9 };
+  quadratic->InsertNextCell(VTK_QUADRATIC_TETRA, 10, ids);
+  vtkNew<vtkFloatArray> values;
+  values->SetName("v");
+  values->SetNumberOfValues(10);
+  values->Fill(1.0);
+  quadratic->GetPointData()->SetScalars(values);
+  EXPECT_TRUE(has(errorOf(quadratic), "vtkQuadraticTetra"));
+
+  // A polyhedron.
+  vtkNew<vtkUnstructuredGrid> polyhedron;
+  polyhedron->SetPoints(points);
+  vtkIdType faces[] = { 4, 3, 0, 1, 2, 3, 0, 1, 3, 3, 0, 2, 3, 3, 1, 2, 3 };
+  vtkIdType four[4] = { 0, 1, 2, 3 };
+  polyhedron->InsertNextCell(VTK_POLYHEDRON, 4, four, 4, faces);
+  polyhedron->GetPointData()->SetScalars(values);
+  EXPECT_TRUE(has(errorOf(polyhedron), "vtkPolyhedron"));
+
+  // No scalar, a missing array, a vector array, NaN and Inf.
+  auto fire = FireRoom();
+  auto bare = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  bare->DeepCopy(fire);
+  while (bare->GetPointData()->GetNumberOfArrays() > 0)
+    bare->GetPointData()->RemoveArray(0);
+  EXPECT_TRUE(has(errorOf(bare), "no scalar array"));
+  EXPECT_TRUE(has(errorOf(fire, "pressure"), "no point or cell array named 'pressure'"));
+  EXPECT_TRUE(has(errorOf(fire, "uvw"), "'uvw' has 3 components"));
+  auto poisoned = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  poisoned->DeepCopy(fire);
+  poisoned->GetPointData()->GetArray("t")->SetTuple1(17, std::nan(""));
+  EXPECT_TRUE(has(errorOf(poisoned, "t"), "holds NaN at point 17"));
+  poisoned->GetPointData()->GetArray("t")->SetTuple1(17, HUGE_VAL);
+  EXPECT_TRUE(has(errorOf(poisoned, "t"), "holds Inf at point 17"));
+
+  // A flat image.
+  vtkNew<vtkImageData> flat;
+  flat->SetDimensions(4, 4, 1);
+  flat->AllocateScalars(VTK_FLOAT, 1);
+  EXPECT_TRUE(has(errorOf(flat), "not 3-D"));
+}
