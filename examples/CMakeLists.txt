@@ -16,3 +16,7 @@ target_link_options(hvr-render PRIVATE "LINKER:--no-as-needed")
 target_compile_definitions(hvr-render PRIVATE HVR_DATA_DIR="${HVR_DATA_DIR}")
 vtk_module_autoinit(TARGETS hvr-render hvrInput MODULES VTK::IOImage VTK::IOXML VTK::IOExodus
   VTK::IOLegacy VTK::ParallelMPI)
+
+add_executable(hvr-bench-core hvr-bench-core.cxx)
+target_link_libraries(hvr-bench-core PRIVATE hvrInput)
+target_compile_definitions(hvr-bench-core PRIVATE HVR_DATA_DIR="${HVR_DATA_DIR}")

@@ -60,7 +60,7 @@ struct BuildPartialComposites
       {
         float cr, cg, cb, logTransparency;
         this->Table.Lookup(column[k], cr, cg, cb, logTransparency);
-        const float alpha = 1.f - std::exp2(logTransparency * distanceRatio);
+        const float alpha = 1.f - FastExp2(logTransparency * distanceRatio);
         const float weight = (1.f - a) * alpha;
         r += weight * cr;
         g += weight * cg;

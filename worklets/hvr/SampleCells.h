@@ -145,6 +145,7 @@ struct SampleCells
     y0 = std::max(y0, this->Tile.Y0);
     y1 = std::min(y1, this->Tile.Y1 - 1);
     const int spr = l.SamplesPerRay;
+    const double farthest = std::fabs(l.Depth(spr - 1));
     const int tileWidth = this->Tile.Width();
     std::uint64_t written = 0;
     for (int y = y0; y <= y1; ++y)
@@ -153,18 +154,33 @@ struct SampleCells
       {
         const Vec3 d = l.RayDirection(x, y);
         double b[4];
-        double enter = -HUGE_VAL, leave = HUGE_VAL;
+        // [enter, leave]: where every l_i >= -tolerance, the candidates. [inner0, inner1]: where
+        // every l_i exceeds the largest tolerance Owns could use on this ray, so a sample
+        // strictly inside needs no test (Owns would say yes without its exact path).
+        double enter = -HUGE_VAL, leave = HUGE_VAL, inner0 = -HUGE_VAL, inner1 = HUGE_VAL;
         for (int i = 0; i < 4; ++i)
         {
           b[i] = Dot(g[i], d);
           const double tolerance = 1e-9 * (1.0 + std::fabs(a[i]));
-          // l_i(s) >= -tolerance bounds s from below where b_i > 0, from above where b_i < 0.
+          const double strict = 1e-9 * (1.0 + std::fabs(a[i]) + std::fabs(farthest * b[i]));
+          // l_i(s) >= t bounds s from below where b_i > 0, from above where b_i < 0.
           if (b[i] > 0.0)
+          {
             enter = std::fmax(enter, -(a[i] + tolerance) / b[i]);
+            inner0 = std::fmax(inner0, (strict - a[i]) / b[i]);
+          }
           else if (b[i] < 0.0)
+          {
             leave = std::fmin(leave, -(a[i] + tolerance) / b[i]);
-          else if (a[i] < -tolerance)
-            enter = HUGE_VAL; // parallel to the face, outside it
+            inner1 = std::fmin(inner1, (strict - a[i]) / b[i]);
+          }
+          else
+          {
+            if (a[i] < -tolerance)
+              enter = HUGE_VAL; // parallel to the face, outside it
+            if (!(a[i] > strict))
+              inner0 = HUGE_VAL;
+          }
         }
         if (!(enter <= leave))
           continue;
@@ -180,16 +196,32 @@ struct SampleCells
         const int local = (y - this->Tile.Y0) * tileWidth + (x - this->Tile.X0);
         float* column = &this->Buffer.Values[std::size_t(local) * spr];
         int first = std::numeric_limits<int>::max(), last = -1;
-        for (int k = k0; k <= k1; ++k)
+        int k = k0;
+        for (; k <= k1 && !(l.Depth(k) > inner0); ++k)
+          if (this->Owns(v, a, b, l.Depth(k), d))
+          {
+            column[k] = float(fa + l.Depth(k) * fb);
+            first = std::min(first, k);
+            last = k;
+            ++written;
+          }
+        const int middle = k;
+        for (; k <= k1 && l.Depth(k) < inner1; ++k)
+          column[k] = float(fa + l.Depth(k) * fb);
+        if (k > middle)
         {
-          const double s = l.Depth(k);
-          if (!this->Owns(v, a, b, s, d))
-            continue;
-          column[k] = float(fa + s * fb);
-          first = std::min(first, k);
-          last = k;
-          ++written;
+          first = std::min(first, middle);
+          last = k - 1;
+          written += std::uint64_t(k - middle);
         }
+        for (; k <= k1; ++k)
+          if (this->Owns(v, a, b, l.Depth(k), d))
+          {
+            column[k] = float(fa + l.Depth(k) * fb);
+            first = std::min(first, k);
+            last = k;
+            ++written;
+          }
         if (last >= 0)
         {
           this->Buffer.First[local] = std::min(this->Buffer.First[local], first);

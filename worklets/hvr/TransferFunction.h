@@ -11,12 +11,36 @@
 // interval of the scalar maps to zero opacity exactly when every table entry it touches does,
 // which is what cell culling tests.
 
+#include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <string>
 #include <vector>
 
 namespace hvr
 {
+
+/// 2^x for x <= 0, to about 2e-7 relative: x = n + f with n an integer and |f| <= 1/2, 2^n from
+/// the exponent bits, 2^f from its degree-6 Taylor polynomial (the next term is below 1.3e-7).
+/// The per-sample opacity correction needs it, and the library exp2f is several times slower.
+inline float FastExp2(float x)
+{
+  if (x < -125.f)
+    return 0.f;
+  const float n = std::nearbyint(x);
+  const float f = x - n;
+  float p = 1.5403530e-4f;
+  p = p * f + 1.3333558e-3f;
+  p = p * f + 9.6181291e-3f;
+  p = p * f + 5.5504109e-2f;
+  p = p * f + 2.4022651e-1f;
+  p = p * f + 6.9314718e-1f;
+  p = p * f + 1.0f;
+  const std::uint32_t bits = std::uint32_t(int(n) + 127) << 23;
+  float scale;
+  std::memcpy(&scale, &bits, sizeof scale);
+  return p * scale;
+}
 
 struct ColorPoint
 {
