@@ -173,11 +173,7 @@ Options Parse(int argc, char* argv[])
 
 void Configure(vtkHybridVolumeRenderer* filter, const Options& o)
 {
-  const hvr::RenderMode mode = hvr::ParseRenderMode(o.Mode);
-  filter->SetMode(mode == hvr::RenderMode::ObjectOrder
-      ? vtkHybridVolumeRenderer::OBJECT_ORDER
-      : (mode == hvr::RenderMode::ImageOrder ? vtkHybridVolumeRenderer::IMAGE_ORDER
-                                             : vtkHybridVolumeRenderer::HYBRID));
+  filter->SetMode(int(hvr::ParseRenderMode(o.Mode)));
   if (!(o.Threshold >= 1.0))
     throw hvr::Error("--threshold must be at least 1 (1 = image order, inf = object order)");
   if (o.SamplesPerRay < 1)

@@ -35,6 +35,11 @@ vtkCxxSetObjectMacro(vtkHybridVolumeRenderer, ColorTransferFunction, vtkColorTra
 vtkCxxSetObjectMacro(vtkHybridVolumeRenderer, ScalarOpacity, vtkPiecewiseFunction);
 vtkCxxSetObjectMacro(vtkHybridVolumeRenderer, Controller, vtkMultiProcessController);
 
+static_assert(int(hvr::RenderMode::ObjectOrder) == vtkHybridVolumeRenderer::OBJECT_ORDER &&
+    int(hvr::RenderMode::ImageOrder) == vtkHybridVolumeRenderer::IMAGE_ORDER &&
+    int(hvr::RenderMode::Hybrid) == vtkHybridVolumeRenderer::HYBRID,
+  "the filter's modes are numbered as hvr::RenderMode");
+
 namespace
 {
 
@@ -56,8 +61,7 @@ std::string AgreeOnError(vtkMultiProcessController* controller, const std::strin
   text.resize(length);
   if (length > 0)
     controller->Broadcast(text.data(), length, first);
-  std::string message(text.begin(), text.end());
-  return size > 1 ? "rank " + std::to_string(first) + ": " + message : message;
+  return "rank " + std::to_string(first) + ": " + std::string(text.begin(), text.end());
 }
 
 void ReduceBounds(vtkMultiProcessController* controller, double bounds[6])
@@ -249,9 +253,9 @@ int vtkHybridVolumeRenderer::RequestData(
   const hvr::device::Invoker invoker(
     this->Device == DEVICE_SERIAL ? hvr::device::DeviceAdapter::Serial
                                   : hvr::device::DeviceAdapter::Tbb);
-  const double threshold = hvr::EffectiveThreshold(
-    hvr::RenderMode(this->Mode == OBJECT_ORDER ? 0 : (this->Mode == IMAGE_ORDER ? 1 : 2)),
-    this->SmallCellThreshold);
+  // Modes and hvr::RenderMode number the modes alike.
+  const double threshold =
+    hvr::EffectiveThreshold(hvr::RenderMode(this->Mode), this->SmallCellThreshold);
   const float background[4] = { float(this->Background[0]), float(this->Background[1]),
     float(this->Background[2]), float(this->Background[3]) };
   hvr::DistributedFigures figures;

@@ -31,6 +31,7 @@ public:
   vtkTypeMacro(vtkHybridVolumeRenderer, vtkImageAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
+  /// Numbered as hvr::RenderMode.
   enum Modes
   {
     OBJECT_ORDER = 0,

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# SPDX-FileCopyrightText: HVR developers
+# SPDX-License-Identifier: BSD-3-Clause
+# make bench-mpi: the built-in MRI tetrahedra on 1, 2 and 4 ranks, object / image / hybrid, the
+# four camera presets. Prints one line per run (slowest rank per phase and load imbalance) and
+# writes every run's timing JSON into one JSON list. A benchmark, not a test: it asserts nothing.
+# 4 ranks on this 2-core machine are oversubscribed: their times include time-slicing between
+# processes that share a core.
+set -euo pipefail
+build=${1:-build}
+output=${2:-bench-mpi.json}
+size=${HVR_BENCH_SIZE:-512x512}
+mpiexec=(mpiexec --oversubscribe)
+[[ $(id -u) == 0 ]] && mpiexec+=(--allow-run-as-root)
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+runs=()
+printf '%-6s %-7s %-9s %9s %9s %9s %9s %9s %9s\n' ranks mode camera total assess object \
+  exchange image imbalance
+for ranks in 1 2 4; do
+  for mode in object image hybrid; do
+    for camera in zoom-out mid-zoom zoom-in inside; do
+      json="$work/$ranks-$mode-$camera.json"
+      "${mpiexec[@]}" -n "$ranks" "$build/bin/hvr-render" --mode "$mode" --camera "$camera" \
+        --size "$size" --decomposition spatial --quiet --output "$work/image.png" --timings "$json"
+      /usr/bin/python3 - "$json" "$ranks" "$mode" "$camera" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1])); p = d["per_rank"]
+print("%-6s %-7s %-9s %9.3f %9.3f %9.3f %9.3f %9.3f %9.3f" % (sys.argv[2], sys.argv[3], sys.argv[4],
+      max(p["TotalSeconds"]), max(p["AssessSeconds"]), max(p["ObjectOrderSamplingSeconds"]),
+      max(p["ExchangeSeconds"]), max(p["ImageOrderSamplingSeconds"]),
+      d["load_imbalance"]["TotalSeconds"]))
+PY
+      runs+=("$json")
+    done
+  done
+done
+/usr/bin/python3 - "$output" "${runs[@]}" <<'PY'
+import json, sys
+json.dump([json.load(open(f)) for f in sys.argv[2:]], open(sys.argv[1] + ".part", "w"), indent=1)
+import os; os.replace(sys.argv[1] + ".part", sys.argv[1])
+PY
+echo "wrote $output"
