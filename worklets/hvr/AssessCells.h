@@ -56,26 +56,40 @@ struct AssessCells
     const SampleLattice& l = this->Lattice;
     double xmin = HUGE_VAL, xmax = -HUGE_VAL, ymin = HUGE_VAL, ymax = -HUGE_VAL;
     double zmin = HUGE_VAL, zmax = -HUGE_VAL;
-    bool behindEye = false;
     const std::int64_t* c = this->Mesh.Connectivity + 4 * tet;
+    Vec3 v[4];
+    double z[4];
     for (int i = 0; i < 4; ++i)
     {
+      v[i] = this->Mesh.Point(c[i]);
+      z[i] = Dot(v[i] - l.Eye, l.Forward);
+      zmin = std::fmin(zmin, z[i]);
+      zmax = std::fmax(zmax, z[i]);
+    }
+    auto cover = [&](const Vec3& p) {
       double px, py, depth;
-      l.Project(this->Mesh.Point(c[i]), px, py, depth);
-      zmin = std::fmin(zmin, depth);
-      zmax = std::fmax(zmax, depth);
-      if (!(depth > 1e-12 * l.Near))
-      {
-        behindEye = true; // the projection is unbounded: take the whole image
-        continue;
-      }
+      l.Project(p, px, py, depth);
       xmin = std::fmin(xmin, px);
       xmax = std::fmax(xmax, px);
       ymin = std::fmin(ymin, py);
       ymax = std::fmax(ymax, py);
+    };
+    // No sample lies nearer than the lattice's first plane, so the footprint is that of the part
+    // of the cell beyond it: the vertices beyond, and where edges cross the plane. This keeps a
+    // cell that straddles the eye (camera inside the data) from covering the whole image.
+    for (int i = 0; i < 4; ++i)
+    {
+      if (z[i] >= l.Near)
+        cover(v[i]);
+      for (int j = i + 1; j < 4; ++j)
+        if ((z[i] < l.Near) != (z[j] < l.Near))
+        {
+          const double t = (l.Near - z[i]) / (z[j] - z[i]);
+          cover(v[i] + t * (v[j] - v[i]));
+        }
     }
-    CellFootprint f{ 0, l.Width - 1, 0, l.Height - 1 };
-    if (!behindEye)
+    CellFootprint f{ 0, -1, 0, -1 };
+    if (zmax >= l.Near)
     {
       // A hair of margin so a ray through a vertex or an edge is never left out by rounding;
       // SampleCells decides exactly which samples the cell owns.
