@@ -155,6 +155,13 @@ int vtkHybridVolumeRenderer::RequestData(
   vtkImageData* output = vtkImageData::GetData(outputVector, 0);
   output->Initialize();
   const std::thread::id mainThread = std::this_thread::get_id();
+  // Every rank reports the same error (or none) and returns together.
+  auto failedOnAnyRank = [this, controller](const std::string& local) {
+    const std::string agreed = AgreeOnError(controller, local);
+    if (!agreed.empty())
+      vtkErrorMacro(<< agreed);
+    return !agreed.empty();
+  };
 
   // Conversion, on this rank only; then every rank learns whether any failed.
   hvr::TetMeshData mesh;
@@ -174,12 +181,8 @@ int vtkHybridVolumeRenderer::RequestData(
   {
     error = e.what();
   }
-  error = AgreeOnError(controller, error);
-  if (!error.empty())
-  {
-    vtkErrorMacro(<< error);
+  if (failedOnAnyRank(error))
     return 0;
-  }
 
   // The lattice and the transfer function come from global bounds and range, so every rank,
   // empty or not, has the same ones.
@@ -242,12 +245,8 @@ int vtkHybridVolumeRenderer::RequestData(
   {
     error = e.what();
   }
-  error = AgreeOnError(controller, error);
-  if (!error.empty())
-  {
-    vtkErrorMacro(<< error);
+  if (failedOnAnyRank(error))
     return 0;
-  }
 
   const hvr::device::ScopedThreadLimit threads(this->NumberOfThreads);
   const hvr::device::Invoker invoker(

@@ -66,41 +66,37 @@ void ExpectDistributedMatches(vtkDataObject* whole, const std::string& array,
 }
 } // namespace
 
+/// Object and image order with one decomposition, hybrid at thresholds 1, 8, 64, inf with another.
+void ExpectAllModesAndThresholdsMatch(vtkDataObject* whole, const std::string& array,
+  Decomposition modes, Decomposition thresholds, Settings s)
+{
+  for (int mode : { vtkHybridVolumeRenderer::OBJECT_ORDER, vtkHybridVolumeRenderer::IMAGE_ORDER })
+  {
+    s.Mode = mode;
+    ExpectDistributedMatches(whole, array, modes, s);
+  }
+  s.Mode = vtkHybridVolumeRenderer::HYBRID;
+  for (double threshold : { 1.0, 8.0, 64.0, Infinity })
+  {
+    s.Threshold = threshold;
+    ExpectDistributedMatches(whole, array, thresholds, s);
+  }
+}
+
 TEST(Distributed, MriTetrahedraInterleavedAllModesAndThresholds)
 {
-  auto head = MriHead(10);
   Settings s;
   s.Width = 64;
   s.Height = 48;
   s.SamplesPerRay = 150;
-  for (int mode : { vtkHybridVolumeRenderer::OBJECT_ORDER, vtkHybridVolumeRenderer::IMAGE_ORDER })
-  {
-    s.Mode = mode;
-    ExpectDistributedMatches(head, "", Decomposition::RoundRobin, s);
-  }
-  s.Mode = vtkHybridVolumeRenderer::HYBRID;
-  for (double threshold : { 1.0, 8.0, 64.0, Infinity })
-  {
-    s.Threshold = threshold;
-    ExpectDistributedMatches(head, "", Decomposition::RoundRobin, s);
-  }
+  ExpectAllModesAndThresholdsMatch(
+    MriHead(10), "", Decomposition::RoundRobin, Decomposition::RoundRobin, s);
 }
 
 TEST(Distributed, FireRoomAllModesAndThresholds)
 {
-  auto fire = FireRoom();
-  Settings s;
-  for (int mode : { vtkHybridVolumeRenderer::OBJECT_ORDER, vtkHybridVolumeRenderer::IMAGE_ORDER })
-  {
-    s.Mode = mode;
-    ExpectDistributedMatches(fire, "t", Decomposition::Contiguous, s);
-  }
-  s.Mode = vtkHybridVolumeRenderer::HYBRID;
-  for (double threshold : { 1.0, 8.0, 64.0, Infinity })
-  {
-    s.Threshold = threshold;
-    ExpectDistributedMatches(fire, "t", Decomposition::RoundRobin, s);
-  }
+  ExpectAllModesAndThresholdsMatch(
+    FireRoom(), "t", Decomposition::Contiguous, Decomposition::RoundRobin, Settings());
 }
 
 TEST(Distributed, NonConvexAndRandomDomainsFromInside)

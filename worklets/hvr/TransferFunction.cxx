@@ -192,19 +192,12 @@ TransferFunctionTable::TransferFunctionTable(
   }
 }
 
-int TransferFunctionTable::Index(float value) const
-{
-  float t = (value - this->Minimum) * this->InverseStep;
-  t = t < 0.f ? 0.f : (t > float(TableSize - 1) ? float(TableSize - 1) : t);
-  return int(t);
-}
-
 bool TransferFunctionTable::IsTransparent(float low, float high) const
 {
   // Lookup interpolates between entry i and i + 1, so [low, high] touches entries from
-  // Index(low) to Index(high) + 1.
-  const int first = this->Index(low);
-  const int last = std::min(this->Index(high) + 1, TableSize - 1);
+  // Position(low) to Position(high) + 1.
+  const int first = int(this->Position(low));
+  const int last = std::min(int(this->Position(high)) + 1, TableSize - 1);
   return this->OpaquePrefix[last + 1] - this->OpaquePrefix[first] == 0;
 }
 

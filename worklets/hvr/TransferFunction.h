@@ -99,8 +99,7 @@ public:
   /// Colour and log2(1 - opacity) of a scalar value.
   void Lookup(float value, float& r, float& g, float& b, float& logTransparency) const
   {
-    float t = (value - this->Minimum) * this->InverseStep;
-    t = t < 0.f ? 0.f : (t > float(TableSize - 1) ? float(TableSize - 1) : t);
+    const float t = this->Position(value);
     int i = int(t);
     i = i > TableSize - 2 ? TableSize - 2 : i;
     const float w = t - float(i);
@@ -122,7 +121,12 @@ private:
   double UnitDistance = 1.0;
   std::vector<float> Entries;           // 4 per entry
   std::vector<std::int32_t> OpaquePrefix; // OpaquePrefix[i] = entries in [0, i) with opacity > 0
-  int Index(float value) const;
+  /// Table position of a value, clamped to [0, TableSize - 1].
+  float Position(float value) const
+  {
+    const float t = (value - this->Minimum) * this->InverseStep;
+    return t < 0.f ? 0.f : (t > float(TableSize - 1) ? float(TableSize - 1) : t);
+  }
 };
 
 } // namespace hvr
