@@ -39,6 +39,18 @@ vtk_module_build(
   INSTALL_HEADERS OFF
   CMAKE_DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/hvr")
 
+paraview_plugin_scan(
+  PLUGIN_FILES "${CMAKE_CURRENT_SOURCE_DIR}/plugin/paraview.plugin"
+  PROVIDES_PLUGINS hvr_plugins
+  ENABLE_BY_DEFAULT ON)
+paraview_plugin_build(
+  PLUGINS ${hvr_plugins}
+  TARGET HVR::Plugins
+  RUNTIME_DESTINATION "${CMAKE_INSTALL_BINDIR}"
+  LIBRARY_DESTINATION "${CMAKE_INSTALL_LIBDIR}"
+  LIBRARY_SUBDIRECTORY "paraview-${ParaView_VERSION_MAJOR}.${ParaView_VERSION_MINOR}/plugins")
+set(HVR_PLUGIN_PATH "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/paraview-${ParaView_VERSION_MAJOR}.${ParaView_VERSION_MINOR}/plugins/HVRPlugin/HVRPlugin.so")
+
 enable_testing()
 include(GoogleTest)
 add_subdirectory(examples)

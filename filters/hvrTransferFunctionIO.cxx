@@ -5,11 +5,13 @@
 #include "hvr/Error.h"
 
 #include <vtkColorTransferFunction.h>
+#include <vtkNew.h>
 #include <vtkPiecewiseFunction.h>
 #include <vtk_jsoncpp.h>
 
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 namespace hvr
 {
@@ -20,16 +22,25 @@ TransferFunction SampleVtkTransferFunction(vtkColorTransferFunction* colors,
   TransferFunction f = TransferFunction::MakePreset(preset, minimum, maximum);
   const int n = TransferFunctionTable::TableSize;
   const double span = maximum - minimum;
-  if (colors && colors->GetSize() > 0)
+  vtkNew<vtkColorTransferFunction> coolToWarm;
+  if (!colors || colors->GetSize() == 0)
   {
+    // The preset's points are ParaView's default map, Cool to Warm, which ParaView interpolates
+    // in the diverging colour space; sampling it through VTK gives ParaView's colours exactly.
+    coolToWarm->SetColorSpaceToDiverging();
+    for (const ColorPoint& p : f.Colors)
+      coolToWarm->AddRGBPoint(p.X, p.R, p.G, p.B);
+    colors = coolToWarm;
+  }
+  {
+    // GetTable, as VTK's volume mappers sample the colours: continuous even for ParaView's
+    // discretizable colour maps, whose GetColor returns the discretized colour of surfaces.
+    std::vector<double> table(3 * n);
+    colors->GetTable(minimum, maximum, n, table.data());
     f.Colors.clear();
     for (int i = 0; i < n; ++i)
-    {
-      const double x = minimum + span * i / (n - 1);
-      double rgb[3];
-      colors->GetColor(x, rgb);
-      f.Colors.push_back({ x, rgb[0], rgb[1], rgb[2] });
-    }
+      f.Colors.push_back(
+        { minimum + span * i / (n - 1), table[3 * i], table[3 * i + 1], table[3 * i + 2] });
   }
   if (opacity && opacity->GetSize() > 0)
   {

@@ -18,7 +18,8 @@ namespace hvr
 
 /// Samples the functions as VTK evaluates them (their colour space, midpoints and sharpness
 /// included) at TransferFunctionTable::TableSize points over [minimum, maximum]. A null opacity
-/// function takes the preset's opacity.
+/// function takes the preset's opacity; a null colour function is ParaView's Cool to Warm,
+/// interpolated in the diverging space as ParaView does.
 HVRFILTERS_EXPORT TransferFunction SampleVtkTransferFunction(vtkColorTransferFunction* colors,
   vtkPiecewiseFunction* opacity, OpacityPreset preset, double minimum, double maximum);
 

@@ -27,6 +27,7 @@
 #include <vtkStreamingDemandDrivenPipeline.h>
 #include <vtkUnsignedCharArray.h>
 
+#include <algorithm>
 #include <limits>
 #include <thread>
 
@@ -34,6 +35,16 @@ vtkStandardNewMacro(vtkHybridVolumeRenderer);
 vtkCxxSetObjectMacro(vtkHybridVolumeRenderer, ColorTransferFunction, vtkColorTransferFunction);
 vtkCxxSetObjectMacro(vtkHybridVolumeRenderer, ScalarOpacity, vtkPiecewiseFunction);
 vtkCxxSetObjectMacro(vtkHybridVolumeRenderer, Controller, vtkMultiProcessController);
+
+vtkMTimeType vtkHybridVolumeRenderer::GetMTime()
+{
+  vtkMTimeType time = this->Superclass::GetMTime();
+  if (this->ColorTransferFunction)
+    time = std::max(time, this->ColorTransferFunction->GetMTime());
+  if (this->ScalarOpacity)
+    time = std::max(time, this->ScalarOpacity->GetMTime());
+  return time;
+}
 
 static_assert(int(hvr::RenderMode::ObjectOrder) == vtkHybridVolumeRenderer::OBJECT_ORDER &&
     int(hvr::RenderMode::ImageOrder) == vtkHybridVolumeRenderer::IMAGE_ORDER &&

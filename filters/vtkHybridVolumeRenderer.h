@@ -152,6 +152,10 @@ public:
   vtkGetObjectMacro(Controller, vtkMultiProcessController);
   ///@}
 
+  /// Includes the transfer function's modification times, so editing the colour map or the
+  /// opacity function (as ParaView's editor does) re-renders.
+  vtkMTimeType GetMTime() override;
+
   /// The names of the per-rank metrics in the output's field data, in their order.
   static const char* const* TimingMetricNames(int& count);
 

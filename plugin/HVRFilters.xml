@@ -1,0 +1,226 @@
+<!-- SPDX-FileCopyrightText: HVR developers -->
+<!-- SPDX-License-Identifier: BSD-3-Clause -->
+<!-- The server-manager interface of vtkHybridVolumeRenderer. Every property's command is the
+     setter of the same name and its default is the C++ default (tests/plugin checks both). -->
+<ServerManagerConfiguration>
+  <ProxyGroup name="filters">
+    <SourceProxy name="HybridVolumeRenderer" class="vtkHybridVolumeRenderer"
+                 label="Hybrid Volume Renderer">
+      <Documentation
+        short_help="Ray-cast volume rendering of unstructured and structured grids, distributed over the server's ranks."
+        long_help="Ray-cast volume rendering of unstructured and structured grids, distributed over the server's ranks, into an image.">
+        Renders the input volume into an RGBA image with the hybrid scheme of Binyahib et al.:
+        each rank samples its small cells in object order into partial composites, sends the
+        partial composites and its large cells to the ranks that own the image tiles they
+        fall in (direct send), samples the large cells it received in image order over its
+        tile, composites its tile, and rank 0 gathers the image. The output is a 2D image on
+        rank 0 with point arrays "RGBA" (unsigned char) and "RGBAFloat"; its field data holds
+        the per-rank, per-phase timing table and the load imbalance of every phase. Show it
+        in a render view with Map Scalars off, or save it with Save Data as PNG.
+      </Documentation>
+
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources" />
+          <Group name="filters" />
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkDataSet" />
+          <DataType value="vtkCompositeDataSet" />
+        </DataTypeDomain>
+        <InputArrayDomain name="input_array" attribute_type="any" number_of_components="1" />
+        <Documentation>
+          The volume: an unstructured grid (tetrahedra; hexahedra, voxels, wedges and pyramids
+          are split into tetrahedra), an image, rectilinear or structured grid, or a
+          multiblock / partitioned data set of those. Each rank renders the blocks it holds.
+        </Documentation>
+      </InputProperty>
+
+      <StringVectorProperty name="SelectInputScalars" label="Scalars"
+                            command="SetInputArrayToProcess" number_of_elements="5"
+                            element_types="int int int int str" animateable="0">
+        <ArrayListDomain name="array_list" attribute_type="Scalars"
+                         input_domain_name="input_array">
+          <RequiredProperties>
+            <Property name="Input" function="Input" />
+          </RequiredProperties>
+        </ArrayListDomain>
+        <Documentation>
+          The scalar array to render, point or cell data, one component.
+        </Documentation>
+      </StringVectorProperty>
+
+      <IntVectorProperty name="Mode" command="SetMode" number_of_elements="1" default_values="2">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Object order" />
+          <Entry value="1" text="Image order" />
+          <Entry value="2" text="Hybrid" />
+        </EnumerationDomain>
+        <Documentation>
+          Object order: every cell is sampled by the rank that holds it and only partial
+          composites move. Image order: every cell is sent to the ranks whose image tiles it
+          covers. Hybrid (default): cells with fewer estimated samples than the small-cell
+          threshold are sampled in object order, the others in image order.
+        </Documentation>
+      </IntVectorProperty>
+
+      <DoubleVectorProperty name="SmallCellThreshold" command="SetSmallCellThreshold"
+                            number_of_elements="1" default_values="64">
+        <DoubleRangeDomain name="range" min="1" />
+        <Documentation>
+          In hybrid mode, a cell whose estimated samples (pixels covered times depth samples
+          overlapped) are fewer than this is small. Default 64 (docs/performance.md).
+        </Documentation>
+      </DoubleVectorProperty>
+
+      <IntVectorProperty name="SamplesPerRay" command="SetSamplesPerRay" number_of_elements="1"
+                         default_values="1000">
+        <IntRangeDomain name="range" min="1" max="100000" />
+        <Documentation>
+          Depth samples along every ray over the depth range of the data's bounds. Default 1000.
+        </Documentation>
+      </IntVectorProperty>
+
+      <IntVectorProperty name="ImageSize" command="SetImageSize" number_of_elements="2"
+                         default_values="512 512">
+        <IntRangeDomain name="range" min="1 1" />
+        <Documentation>
+          Width and height of the output image in pixels. Default 512 x 512.
+        </Documentation>
+      </IntVectorProperty>
+
+      <IntVectorProperty name="CameraMode" command="SetCameraMode" number_of_elements="1"
+                         default_values="2">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Explicit" />
+          <Entry value="1" text="Zoom out" />
+          <Entry value="2" text="Mid zoom" />
+          <Entry value="3" text="Zoom in" />
+          <Entry value="4" text="Inside" />
+        </EnumerationDomain>
+        <Documentation>
+          Explicit uses the camera properties below (in pvpython,
+          hvr_paraview.CopyViewCamera(filter, view) copies a render view's camera and selects
+          Explicit). The others are the paper's presets computed from the data bounds; Inside
+          puts the camera in the data. Default Mid zoom.
+        </Documentation>
+      </IntVectorProperty>
+
+      <DoubleVectorProperty name="CameraPosition" command="SetCameraPosition"
+                            number_of_elements="3" default_values="0 0 1">
+        <Documentation>Explicit camera: position. Default (0, 0, 1).</Documentation>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                                   property="CameraMode" value="0" />
+        </Hints>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="CameraFocalPoint" command="SetCameraFocalPoint"
+                            number_of_elements="3" default_values="0 0 0">
+        <Documentation>Explicit camera: focal point. Default (0, 0, 0).</Documentation>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                                   property="CameraMode" value="0" />
+        </Hints>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="CameraViewUp" command="SetCameraViewUp"
+                            number_of_elements="3" default_values="0 1 0">
+        <Documentation>Explicit camera: view up. Default (0, 1, 0).</Documentation>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                                   property="CameraMode" value="0" />
+        </Hints>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="CameraViewAngle" command="SetCameraViewAngle"
+                            number_of_elements="1" default_values="30">
+        <DoubleRangeDomain name="range" min="0.01" max="179" />
+        <Documentation>
+          Vertical view angle in degrees, as vtkCamera's, for every camera mode. Default 30.
+        </Documentation>
+      </DoubleVectorProperty>
+
+      <ProxyProperty name="ColorTransferFunction" command="SetColorTransferFunction">
+        <ProxyGroupDomain name="groups">
+          <Group name="lookup_tables" />
+        </ProxyGroupDomain>
+        <Documentation>
+          A colour map, normally the scalar array's own (GetColorTransferFunction('name') in
+          pvpython; hvr_paraview.UseArrayTransferFunction(filter) sets both functions), edited
+          in ParaView's colour map editor. When none, Color Map Preset File or Cool to Warm.
+        </Documentation>
+      </ProxyProperty>
+
+      <ProxyProperty name="ScalarOpacityFunction" command="SetScalarOpacity">
+        <ProxyGroupDomain name="groups">
+          <Group name="piecewise_functions" />
+        </ProxyGroupDomain>
+        <Documentation>
+          An opacity function, normally the array's own (GetOpacityTransferFunction('name')),
+          edited in ParaView's colour map editor. When none, the Opacity Preset.
+        </Documentation>
+      </ProxyProperty>
+
+      <IntVectorProperty name="OpacityPreset" command="SetOpacityPreset" number_of_elements="1"
+                         default_values="2">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Almost transparent" />
+          <Entry value="1" text="Light" />
+          <Entry value="2" text="Middle" />
+          <Entry value="3" text="Dense" />
+          <Entry value="4" text="Nearly opaque" />
+        </EnumerationDomain>
+        <Documentation>
+          The paper's five opacity settings, used when no opacity function is set. Default
+          Middle.
+        </Documentation>
+      </IntVectorProperty>
+
+      <StringVectorProperty name="ColorMapPresetFile" command="SetColorMapPresetFile"
+                            number_of_elements="1" default_values="">
+        <FileListDomain name="files" />
+        <Hints>
+          <FileChooser extensions="json" file_description="ParaView colour map preset" />
+        </Hints>
+        <Documentation>
+          A colour-map preset JSON file as ParaView's Export preset writes it, stretched to the
+          data range; used when no colour transfer function is set. Default none.
+        </Documentation>
+      </StringVectorProperty>
+
+      <DoubleVectorProperty name="OpacityUnitDistance" command="SetOpacityUnitDistance"
+                            number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0" />
+        <Documentation>
+          The sample spacing for which the opacities hold, as a volume's Scalar Opacity Unit
+          Distance. Default 0: automatic, the data bounds' diagonal / 500.
+        </Documentation>
+      </DoubleVectorProperty>
+
+      <IntVectorProperty name="Device" command="SetDevice" number_of_elements="1"
+                         default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="TBB" />
+          <Entry value="1" text="Serial" />
+        </EnumerationDomain>
+        <Documentation>Device adapter the kernels run on. Default TBB.</Documentation>
+      </IntVectorProperty>
+
+      <IntVectorProperty name="NumberOfThreads" command="SetNumberOfThreads"
+                         number_of_elements="1" default_values="0">
+        <IntRangeDomain name="range" min="0" max="4096" />
+        <Documentation>Threads per rank for the TBB device. Default 0: all.</Documentation>
+      </IntVectorProperty>
+
+      <DoubleVectorProperty name="Background" command="SetBackground" number_of_elements="4"
+                            default_values="0 0 0 1">
+        <DoubleRangeDomain name="range" min="0 0 0 0" max="1 1 1 1" />
+        <Documentation>
+          Colour and opacity behind the volume, composited last. Default opaque black.
+        </Documentation>
+      </DoubleVectorProperty>
+
+      <Hints>
+        <ShowInMenu category="Volume" />
+      </Hints>
+    </SourceProxy>
+  </ProxyGroup>
+</ServerManagerConfiguration>
