@@ -68,6 +68,9 @@ def UseArrayTransferFunction(renderer, array=None, rescale=True):
 def FetchImage(renderer):
     """The image rank 0 holds, brought to the client (pvbatch, pvpython or the GUI)."""
     renderer.UpdatePipeline()
+    if renderer.GetDataInformation().GetNumberOfPoints() == 0:
+        raise RuntimeError("the Hybrid Volume Renderer produced no image; its error message "
+                           "is above (or in the Output Messages window)")
     return servermanager.Fetch(renderer, 0)
 
 

@@ -26,3 +26,32 @@ foreach (ranks 1 2 3 4)
     COMMAND ${hvr_mpiexec} ${MPIEXEC_NUMPROC_FLAG} ${ranks} $<TARGET_FILE:TestDistributed>)
   set_tests_properties(TestDistributed.ranks${ranks} PROPERTIES TIMEOUT 600)
 endforeach ()
+
+# ParaView-side tests: real pvbatch, pvserver, pvpython and paraview processes, driven by Python
+# scripts under /usr/bin/python3 (which has numpy).
+find_program(HVR_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(HVR_PVBATCH pvbatch REQUIRED)
+find_program(HVR_PVPYTHON pvpython REQUIRED)
+find_program(HVR_PVSERVER pvserver REQUIRED)
+find_program(HVR_PARAVIEW paraview REQUIRED)
+find_program(HVR_XVFB_RUN xvfb-run REQUIRED)
+list(JOIN hvr_mpiexec " " hvr_mpiexec_string)
+set(hvr_plugin_test_args
+  --hvr-render $<TARGET_FILE:hvr-render>
+  --plugin ${HVR_PLUGIN_PATH}
+  --xmlfix $<TARGET_FILE:hvrXMLReparseFix>
+  --data-dir ${HVR_DATA_DIR}
+  --examples ${PROJECT_SOURCE_DIR}/examples
+  --mpiexec "${hvr_mpiexec_string}")
+function (hvr_plugin_test name script)
+  add_test(NAME ${name}
+    COMMAND ${HVR_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/plugin/${script} ${hvr_plugin_test_args}
+      --workdir ${CMAKE_CURRENT_BINARY_DIR}/${name} ${ARGN})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 600)
+endfunction ()
+foreach (ranks 1 2)
+  hvr_plugin_test(TestPvbatch.ranks${ranks} TestPvbatch.py --pvbatch ${HVR_PVBATCH} --ranks ${ranks})
+endforeach ()
+hvr_plugin_test(TestClientServer TestClientServer.py --pvserver ${HVR_PVSERVER}
+  --pvpython ${HVR_PVPYTHON} --ranks 2)
+hvr_plugin_test(TestGui TestGui.py --paraview ${HVR_PARAVIEW} --xvfb-run ${HVR_XVFB_RUN})

@@ -51,6 +51,7 @@ def main():
         raise SystemExit("error: --output must hold one integer field such as %%03d, not '%s'"
                          % args.output)
 
+    common.connect(args)
     common.load_plugin(args.plugin)
     import hvr_paraview
 
@@ -63,7 +64,10 @@ def main():
         renderer.CameraPosition = list(position)
         renderer.CameraFocalPoint = list(focal)
         renderer.CameraViewUp = list(up)
-        image = hvr_paraview.FetchImage(renderer)
+        try:
+            image = hvr_paraview.FetchImage(renderer)
+        except RuntimeError as e:
+            raise SystemExit("error: %s" % e)
         hvr_paraview.SavePNG(image, args.output % frame)
         total = hvr_paraview.TimingTable(image)["per_rank"]["TotalSeconds"]
         print("frame %d of %d: %s, %.3f s (slowest rank)" % (frame + 1, args.frames,

@@ -23,14 +23,16 @@ def main():
     p.add_argument("--quiet", action="store_true", help="no table")
     args = p.parse_args()
 
+    common.connect(args)
     common.load_plugin(args.plugin)
     import hvr_paraview
 
     renderer = common.make_renderer(common.open_input(args), args)
     renderer.CameraMode = common.CAMERAS[args.camera]
-    image = hvr_paraview.FetchImage(renderer)
-    if image is None or image.GetPointData().GetArray("RGBA") is None:
-        raise SystemExit("error: the renderer produced no image (see the messages above)")
+    try:
+        image = hvr_paraview.FetchImage(renderer)
+    except RuntimeError as e:
+        raise SystemExit("error: %s" % e)
     table = hvr_paraview.TimingTable(image)
     if not args.quiet:
         print(hvr_paraview.FormatTimingTable(table))

@@ -46,7 +46,21 @@ def make_parser(description):
                    help="render the pieces the reader gives each rank, without "
                         "RedistributeDataSet (default: redistribute on more than one rank)")
     p.add_argument("--plugin", default=default_plugin(), help="path of HVRPlugin.so")
+    p.add_argument("--server", metavar="HOST:PORT",
+                   help="run as a pvpython client of a pvserver (started, for example, with "
+                        "mpiexec -n 2 pvserver --server-port=PORT); paths are the server's")
     return p
+
+
+def connect(args):
+    """Connects to --server, if given; pvbatch and plain pvpython render in this process."""
+    if not args.server:
+        return
+    host, _, port = args.server.rpartition(":")
+    if not host or not port.isdigit():
+        raise SystemExit("error: --server must be HOST:PORT, not '%s'" % args.server)
+    if not simple.Connect(host, int(port)):
+        raise SystemExit("error: cannot connect to pvserver at %s" % args.server)
 
 
 def parse_size(text):
@@ -71,12 +85,12 @@ def load_plugin(path):
 
 
 def open_input(args):
-    if not os.path.exists(args.input):
+    if not args.server and not os.path.exists(args.input):
         raise SystemExit("error: cannot open '%s': no such file" % args.input)
     reader = simple.OpenDataFile(args.input)
     if reader is None:
         raise SystemExit("error: ParaView has no reader for '%s'" % args.input)
-    ranks = simple.servermanager.vtkProcessModule.GetProcessModule().GetNumberOfLocalPartitions()
+    ranks = simple.servermanager.ActiveConnection.GetNumberOfDataPartitions()
     source = reader
     if ranks > 1 and not args.no_redistribute:
         source = simple.RedistributeDataSet(Input=reader)

@@ -1,0 +1,66 @@
+# SPDX-FileCopyrightText: HVR developers
+# SPDX-License-Identifier: BSD-3-Clause
+"""GUI smoke test: paraview under Xvfb runs gui_script.py, which loads the plugin and applies the
+filter with the array's colour map, the view's camera, and an edit of the opacity function. The
+screenshot of the image shown in the view must not be blank, the two renders must differ, and
+each must equal hvr-render's with the camera and the transfer function ParaView exported."""
+
+import os
+
+import numpy as np
+
+import hvrtest
+
+
+def main():
+    p = hvrtest.parser(__doc__)
+    p.add_argument("--paraview", required=True)
+    p.add_argument("--xvfb-run", required=True)
+    args = hvrtest.setup(p.parse_args())
+    for name in os.listdir(args.workdir):
+        os.remove(os.path.join(args.workdir, name))
+    env = hvrtest.environment(args)
+    env["HVR_GUI_WORKDIR"] = args.workdir
+    env["HVR_GUI_INPUT"] = os.path.join(args.data_dir, "disk_out_ref.ex2")
+    script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "gui_script.py")
+    # The expat fix is preloaded into paraview alone: the X server must not get it.
+    gui_env = dict(env)
+    del gui_env["LD_PRELOAD"]
+    hvrtest.run([args.xvfb_run, "-a", "-s", "-screen 0 1280x1024x24", "env",
+                 "LD_PRELOAD=" + args.xmlfix, args.paraview, "--script=" + script, "--exit"],
+                gui_env)
+    error = os.path.join(args.workdir, "gui_error.txt")
+    if os.path.exists(error):
+        raise AssertionError("the GUI script failed:\n" + open(error).read())
+    record = hvrtest.read_timings(os.path.join(args.workdir, "gui.json"))
+    if record["renders"] != ["first", "edited"]:
+        raise AssertionError("the GUI script did not finish: %s" % record)
+
+    from PIL import Image
+    shot = np.asarray(Image.open(os.path.join(args.workdir, "screenshot.png")).convert("RGB"),
+                      dtype=float)
+    background = np.median(shot.reshape(-1, 3), axis=0)
+    differs = float((np.abs(shot - background).max(axis=2) > 30).mean())
+    print("screenshot: %.1f%% of pixels differ from the background" % (100 * differs))
+    if differs < 0.05:
+        raise AssertionError("the screenshot is blank (%.1f%% non-background)" % (100 * differs))
+
+    camera = ",".join("%.17g" % v for v in record["camera"])
+    images = {}
+    for name in record["renders"]:
+        case = dict(input=env["HVR_GUI_INPUT"], array="Temp", mode="hybrid", size=(120, 90),
+                    samples_per_ray=250, tf=os.path.join(args.workdir, name + ".json"))
+        raw = os.path.join(args.workdir, name + "_cli.raw")
+        hvrtest.run([args.hvr_render] + hvrtest.settings_options(case) +
+                    ["--camera", camera, "--output", raw[:-4] + ".png", "--output-raw", raw,
+                     "--quiet"], env)
+        images[name] = hvrtest.read_raw(os.path.join(args.workdir, name + ".raw"), case["size"])
+        hvrtest.assert_same_image(images[name], hvrtest.read_raw(raw, case["size"]),
+                                  "paraview GUI, %s transfer function" % name)
+    change = float(np.abs(images["first"] - images["edited"]).max())
+    print("the opacity edit changed the image by up to %.3g" % change)
+    if change < 0.01:
+        raise AssertionError("editing the opacity function did not change the image")
+
+
+hvrtest.main(main)

@@ -1,0 +1,173 @@
+# SPDX-FileCopyrightText: HVR developers
+# SPDX-License-Identifier: BSD-3-Clause
+"""What the ParaView-side tests share: their command line, a clean environment for ParaView
+processes, running a command with a time limit, the command-line renderer's reference image,
+and image comparison. The tests run under /usr/bin/python3 and drive pvbatch, pvserver,
+pvpython, paraview and the mini-app as real processes."""
+
+import argparse
+import json
+import os
+import shlex
+import socket
+import subprocess
+import sys
+
+import numpy as np
+
+TOLERANCE = 1e-5
+
+
+def parser(description):
+    p = argparse.ArgumentParser(description=description)
+    p.add_argument("--hvr-render", required=True)
+    p.add_argument("--plugin", required=True)
+    p.add_argument("--xmlfix", required=True, help="libhvrXMLReparseFix.so, preloaded")
+    p.add_argument("--data-dir", required=True)
+    p.add_argument("--examples", required=True, help="the examples/ source folder")
+    p.add_argument("--mpiexec", required=True, help="mpiexec and its options, one string")
+    p.add_argument("--workdir", required=True)
+    return p
+
+
+def setup(args):
+    os.makedirs(args.workdir, exist_ok=True)
+    args.mpiexec = shlex.split(args.mpiexec)
+    return args
+
+
+def environment(args):
+    """The caller's environment without any MPI job's variables (a process started from here is
+    a new job), with the expat fix preloaded and the plugin named."""
+    env = {k: v for k, v in os.environ.items()
+           if not k.startswith(("OMPI_", "PMIX_", "PRTE_", "OPAL_"))}
+    env["LD_PRELOAD"] = args.xmlfix
+    env["HVR_PLUGIN"] = args.plugin
+    env["OMPI_MCA_rmaps_base_oversubscribe"] = "1"
+    if os.getuid() == 0:
+        env["OMPI_ALLOW_RUN_AS_ROOT"] = "1"
+        env["OMPI_ALLOW_RUN_AS_ROOT_CONFIRM"] = "1"
+    return env
+
+
+def mpiexec(args, ranks, command):
+    """command under mpiexec on ranks ranks, the environment passed on to every rank."""
+    return args.mpiexec + ["-n", str(ranks), "-x", "LD_PRELOAD", "-x", "HVR_PLUGIN"] + command
+
+
+def run(command, env, timeout=300, cwd=None):
+    """Runs command; on a non-zero exit or a timeout, fails with its output."""
+    print("+ " + " ".join(shlex.quote(c) for c in command), flush=True)
+    try:
+        done = subprocess.run(command, env=env, cwd=cwd, timeout=timeout,
+                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    except subprocess.TimeoutExpired as e:
+        raise AssertionError("timed out after %d s: %s\n%s" % (timeout, command[0],
+                                                               e.stdout or ""))
+    if done.returncode != 0:
+        raise AssertionError("exit %d: %s\n%s" % (done.returncode, " ".join(command),
+                                                  done.stdout))
+    return done.stdout
+
+
+def run_failing(command, env, timeout=300):
+    """Runs command, which must fail (non-zero exit, no timeout); returns its output."""
+    print("+ (must fail) " + " ".join(shlex.quote(c) for c in command), flush=True)
+    try:
+        done = subprocess.run(command, env=env, timeout=timeout, stdout=subprocess.PIPE,
+                              stderr=subprocess.STDOUT, text=True)
+    except subprocess.TimeoutExpired as e:
+        raise AssertionError("hung for %d s instead of failing: %s\n%s" % (
+            timeout, command[0], e.stdout or ""))
+    if done.returncode == 0:
+        raise AssertionError("succeeded but must fail: %s\n%s" % (" ".join(command),
+                                                                  done.stdout))
+    return done.stdout
+
+
+def settings_options(s):
+    """The options hvr-render and examples/pvbatch/hvr_render.py share."""
+    options = ["--input", s["input"], "--array", s["array"], "--mode", s["mode"],
+               "--size", "%dx%d" % tuple(s["size"]), "--samples-per-ray",
+               str(s["samples_per_ray"]), "--tf", s["tf"]]
+    if "threshold" in s:
+        options += ["--threshold", str(s["threshold"])]
+    return options
+
+
+def cli_reference(args, settings, name):
+    """The command-line renderer's float image and timing table for settings, one process."""
+    raw = os.path.join(args.workdir, name + ".raw")
+    timings = os.path.join(args.workdir, name + ".json")
+    run([args.hvr_render] + settings_options(settings) +
+        ["--output", os.path.join(args.workdir, name + ".png"), "--output-raw", raw,
+         "--timings", timings, "--quiet"], environment(args))
+    return read_raw(raw, settings["size"]), read_timings(timings)
+
+
+def read_timings(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+def assert_same_samples(got, expected, what):
+    """Conservation: the ranks' samples add up to the one-process count."""
+    total = sum(got["per_rank"]["Samples"])
+    reference = expected["per_rank"]["Samples"][0]
+    print("%s: %d samples over %d ranks, %d in one process" % (what, total, got["ranks"],
+                                                               reference), flush=True)
+    if total != reference:
+        raise AssertionError("%s: %d samples, not %d" % (what, total, reference))
+
+
+def read_raw(path, size):
+    width, height = size
+    image = np.fromfile(path, dtype="<f4")
+    if image.size != width * height * 4:
+        raise AssertionError("%s holds %d floats, not %d x %d x 4" % (path, image.size, width,
+                                                                     height))
+    return image.reshape(height, width, 4)
+
+
+def assert_same_image(got, expected, what, tolerance=TOLERANCE):
+    difference = float(np.abs(got - expected).max())
+    covered = float((expected[..., :3].max(axis=2) > 0.02).mean())
+    print("%s: max difference %.3g over %d x %d pixels (%.0f%% covered)" % (
+        what, difference, expected.shape[1], expected.shape[0], 100 * covered), flush=True)
+    if covered < 0.05:
+        raise AssertionError("%s: the reference image is nearly empty; the test shows nothing"
+                             % what)
+    if not difference <= tolerance:
+        raise AssertionError("%s: images differ by %.3g > %.0e" % (what, difference, tolerance))
+
+
+def write_test_preset(path):
+    """A colour map unlike the defaults (Lab space, uneven points) with an opacity function of
+    its own, as ParaView's Export preset writes it; both renderers stretch it to the data."""
+    preset = [{
+        "Name": "HVR test map",
+        "ColorSpace": "Lab",
+        "RGBPoints": [0.0, 0.05, 0.1, 0.6, 0.35, 0.1, 0.8, 0.4, 0.7, 0.95, 0.8, 0.1,
+                      1.0, 0.8, 0.05, 0.05],
+        "Points": [0.0, 0.0, 0.5, 0.0, 0.4, 0.05, 0.5, 0.0, 0.8, 0.3, 0.5, 0.0,
+                   1.0, 0.6, 0.5, 0.0],
+    }]
+    with open(path, "w") as f:
+        json.dump(preset, f)
+    return path
+
+
+def free_port():
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def main(body):
+    """Runs body(); a failure prints its message and exits 1."""
+    try:
+        body()
+    except AssertionError as e:
+        print("FAILED: %s" % e, flush=True)
+        sys.exit(1)
+    print("PASSED", flush=True)
