@@ -51,6 +51,11 @@ paraview_plugin_build(
   LIBRARY_SUBDIRECTORY "paraview-${ParaView_VERSION_MAJOR}.${ParaView_VERSION_MINOR}/plugins")
 set(HVR_PLUGIN_PATH "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/paraview-${ParaView_VERSION_MAJOR}.${ParaView_VERSION_MINOR}/plugins/HVRPlugin/HVRPlugin.so")
 
+option(HVR_ENABLE_CATALYST "build the Catalyst adaptor and the mini-app that uses it" ON)
+if (HVR_ENABLE_CATALYST)
+  add_subdirectory(plugin/catalyst)
+endif ()
+
 enable_testing()
 include(GoogleTest)
 add_subdirectory(examples)

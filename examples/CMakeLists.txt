@@ -20,3 +20,25 @@ vtk_module_autoinit(TARGETS hvr-render hvrInput MODULES VTK::IOImage VTK::IOXML 
 add_executable(hvr-bench-core hvr-bench-core.cxx)
 target_link_libraries(hvr-bench-core PRIVATE hvrInput)
 target_compile_definitions(hvr-bench-core PRIVATE HVR_DATA_DIR="${HVR_DATA_DIR}")
+
+# The in situ mini-app, with the Catalyst adaptor and without Catalyst at all.
+foreach (catalyst IN ITEMS 1 0)
+  if (catalyst)
+    if (NOT HVR_ENABLE_CATALYST)
+      continue ()
+    endif ()
+    set(target hvr-miniapp)
+  else ()
+    set(target hvr-miniapp-nocatalyst)
+  endif ()
+  add_executable(${target} catalyst/hvr-miniapp.cxx)
+  target_link_libraries(${target} PRIVATE hvrXMLReparseFix VTK::CommonDataModel VTK::ParallelMPI
+    VTK::IOParallelXML MPI::MPI_CXX)
+  target_link_options(${target} PRIVATE "LINKER:--no-as-needed")
+  target_compile_definitions(${target} PRIVATE HVR_MINIAPP_CATALYST=${catalyst}
+    HVR_MINIAPP_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/catalyst/hvr_catalyst.py")
+  if (catalyst)
+    target_link_libraries(${target} PRIVATE hvrCatalyst)
+  endif ()
+  vtk_module_autoinit(TARGETS ${target} MODULES VTK::IOParallelXML VTK::ParallelMPI)
+endforeach ()

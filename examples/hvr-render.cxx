@@ -3,6 +3,7 @@
 // hvr-render: the command-line renderer. Under mpiexec every rank takes part.
 
 #include "hvrInput.h"
+#include "hvrImageFiles.h"
 #include "vtkHybridVolumeRenderer.h"
 
 #include "hvr/Error.h"
@@ -19,7 +20,6 @@
 #include <vtkImageData.h>
 #include <vtkMPIController.h>
 #include <vtkNew.h>
-#include <vtkPNGWriter.h>
 #include <vtkPointData.h>
 
 #include <cstdio>
@@ -355,22 +355,15 @@ int main(int argc, char* argv[])
     else if (!options.Help && rank == 0)
     {
       vtkImageData* image = filter->GetOutput();
-      vtkNew<vtkPNGWriter> writer;
-      const std::string partial = options.Output + ".part.png";
-      writer->SetFileName(partial.c_str());
-      writer->SetInputData(image);
-      writer->Write();
-      if (writer->GetErrorCode() != 0 || std::rename(partial.c_str(), options.Output.c_str()) != 0)
+      if (!hvr::WritePng(image, options.Output))
       {
         std::fprintf(stderr, "hvr-render: error: cannot write '%s'\n", options.Output.c_str());
         status = 1;
       }
-      if (!options.OutputRaw.empty())
+      if (!options.OutputRaw.empty() && !hvr::WriteRawRgba(image, options.OutputRaw))
       {
-        vtkDataArray* rgba = image->GetPointData()->GetArray("RGBAFloat");
-        std::ofstream raw(options.OutputRaw, std::ios::binary);
-        raw.write(static_cast<const char*>(rgba->GetVoidPointer(0)),
-          std::streamsize(rgba->GetNumberOfValues() * sizeof(float)));
+        std::fprintf(stderr, "hvr-render: error: cannot write '%s'\n", options.OutputRaw.c_str());
+        status = 1;
       }
       WriteTimings(image->GetFieldData(), options, ranks);
     }

@@ -3,6 +3,7 @@
 vtk_module_add_module(HVR::Filters
   CLASSES vtkHybridVolumeRenderer
   SOURCES hvrDataSetToTetrahedra.cxx hvrDistributedRender.cxx hvrExchange.cxx
-          hvrTransferFunctionIO.cxx
-  HEADERS hvrDataSetToTetrahedra.h hvrDistributedRender.h hvrExchange.h hvrTransferFunctionIO.h)
+          hvrImageFiles.cxx hvrTransferFunctionIO.cxx
+  HEADERS hvrDataSetToTetrahedra.h hvrDistributedRender.h hvrExchange.h hvrImageFiles.h
+          hvrTransferFunctionIO.h)
 vtk_module_link(HVR::Filters PUBLIC hvrWorklets)

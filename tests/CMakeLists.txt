@@ -55,3 +55,7 @@ endforeach ()
 hvr_plugin_test(TestClientServer TestClientServer.py --pvserver ${HVR_PVSERVER}
   --pvpython ${HVR_PVPYTHON} --ranks 2)
 hvr_plugin_test(TestGui TestGui.py --paraview ${HVR_PARAVIEW} --xvfb-run ${HVR_XVFB_RUN})
+if (HVR_ENABLE_CATALYST)
+  hvr_plugin_test(TestCatalyst TestCatalyst.py --miniapp $<TARGET_FILE:hvr-miniapp>
+    --miniapp-nocatalyst $<TARGET_FILE:hvr-miniapp-nocatalyst>)
+endif ()
