@@ -27,6 +27,12 @@ foreach (ranks 1 2 3 4)
   set_tests_properties(TestDistributed.ranks${ranks} PROPERTIES TIMEOUT 600)
 endforeach ()
 
+add_executable(UnitTestPluginXml plugin/UnitTestPluginXml.cxx)
+target_link_libraries(UnitTestPluginXml PRIVATE HVR::Filters VTK::IOXMLParser GTest::gtest_main)
+target_compile_definitions(UnitTestPluginXml PRIVATE
+  HVR_PLUGIN_XML="${PROJECT_SOURCE_DIR}/plugin/HVRFilters.xml")
+gtest_discover_tests(UnitTestPluginXml DISCOVERY_TIMEOUT 60)
+
 # ParaView-side tests: real pvbatch, pvserver, pvpython and paraview processes, driven by Python
 # scripts under /usr/bin/python3 (which has numpy).
 find_program(HVR_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)

@@ -152,11 +152,10 @@ TEST(Filter, DummyControllerMatchesTheCoreRenderer)
   filter->SetImageSize(s.Width, s.Height);
   filter->SetSamplesPerRay(s.SamplesPerRay);
   filter->SetOpacityPreset(s.Opacity);
-  filter->Update();
-  vtkDataArray* rgba = filter->GetOutput()->GetPointData()->GetArray("RGBAFloat");
-  ASSERT_NE(rgba, nullptr);
 
-  // The same settings through the kernels directly.
+  // The same settings through the kernels directly, with the kernels' own preset colours (RGB
+  // interpolation; the filter's default is ParaView's diverging Cool to Warm, which the pvbatch
+  // test compares with ParaView's).
   TetMeshData mesh;
   ScalarSelection selection;
   selection.Name = "t";
@@ -165,6 +164,14 @@ TEST(Filter, DummyControllerMatchesTheCoreRenderer)
   mesh.View().Bounds(bounds);
   float range[2];
   mesh.View().ScalarRange(range);
+  vtkNew<vtkColorTransferFunction> colors;
+  colors->SetColorSpaceToRGB();
+  for (const ColorPoint& p : TransferFunction::MakePreset(OpacityPreset::Dense, range[0], range[1]).Colors)
+    colors->AddRGBPoint(p.X, p.R, p.G, p.B);
+  filter->SetColorTransferFunction(colors);
+  filter->Update();
+  vtkDataArray* rgba = filter->GetOutput()->GetPointData()->GetArray("RGBAFloat");
+  ASSERT_NE(rgba, nullptr);
   const SampleLattice lattice = SampleLattice::Make(
     MakePresetCamera(CameraPreset::MidZoom, bounds), s.Width, s.Height, s.SamplesPerRay, bounds);
   const double diagonal = std::sqrt(std::pow(bounds[1] - bounds[0], 2) +
