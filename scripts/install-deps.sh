@@ -18,6 +18,7 @@ packages=(
   libgl-dev libglu1-mesa-dev libpng-dev python3-dev libtheora-dev
   libtiff-dev libx11-dev libxt-dev zlib1g-dev libdouble-conversion-dev
   libutfcpp-dev python3-mpi4py xvfb xauth cmake make g++
+  python3-numpy python3-pil
 )
 
 # One dpkg-query call for all packages; unknown names are simply absent

@@ -36,6 +36,14 @@ def main():
     if record["renders"] != ["first", "edited"]:
         raise AssertionError("the GUI script did not finish: %s" % record)
 
+    progress = record["progress"]
+    print("progress events: %d, from %.2f to %.2f" % (len(progress), min(progress or [0]),
+                                                     max(progress or [0])))
+    # Two renders: each climbs from 0 to 1 without going back.
+    climbs = all(b >= a or b == 0 for a, b in zip(progress, progress[1:]))
+    if len(progress) < 3 or max(progress) < 0.99 or not climbs:
+        raise AssertionError("the filter did not report progress from 0 to 1: %s" % progress)
+
     from PIL import Image
     shot = np.asarray(Image.open(os.path.join(args.workdir, "screenshot.png")).convert("RGB"),
                       dtype=float)

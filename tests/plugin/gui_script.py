@@ -35,7 +35,12 @@ def main():
     hvr_paraview.CopyViewCamera(renderer, view, size=False)
     renderer.ImageSize = [120, 90]
     record = {"camera": list(renderer.CameraPosition) + list(renderer.CameraFocalPoint) +
-              list(renderer.CameraViewUp) + [renderer.CameraViewAngle], "renders": []}
+              list(renderer.CameraViewUp) + [renderer.CameraViewAngle], "renders": [],
+              "progress": []}
+    # What ParaView's progress bar listens to.
+    algorithm = renderer.GetClientSideObject()
+    algorithm.AddObserver("ProgressEvent",
+                          lambda caller, event: record["progress"].append(caller.GetProgress()))
 
 
     def render(name):
