@@ -9,6 +9,9 @@
 
 #include <vtkDummyController.h>
 #include <vtkMPIController.h>
+#include <vtkMultiBlockDataSet.h>
+#include <vtkPartitionedDataSet.h>
+#include <vtkPartitionedDataSetCollection.h>
 #include <vtkUnstructuredGrid.h>
 
 #include <limits>
@@ -32,20 +35,14 @@ int Ranks()
 }
 const double Infinity = std::numeric_limits<double>::infinity();
 
-/// Renders data split by decomposition over all ranks and compares with one process.
-void ExpectDistributedMatches(vtkDataObject* whole, const std::string& array,
-  Decomposition decomposition, Settings s, bool emptyLastRank = false)
+/// Renders this rank's piece over all ranks and compares with whole rendered in one process.
+void ExpectPiecesMatch(vtkDataObject* piece, vtkDataObject* whole, Settings s)
 {
-  vtkSmartPointer<vtkDataObject> piece = DecomposeInput(
-    whole, array, decomposition, Rank(), emptyLastRank ? std::max(1, Ranks() - 1) : Ranks());
-  if (emptyLastRank && Ranks() > 1 && Rank() == Ranks() - 1)
-    piece = vtkSmartPointer<vtkUnstructuredGrid>::New();
-  s.Array = array;
   vtkNew<vtkDummyController> alone;
   Rendered reference;
   if (Rank() == 0)
   {
-    reference = RunFilter(DecomposeInput(whole, array, decomposition, 0, 1), s, alone);
+    reference = RunFilter(whole, s, alone);
     ASSERT_TRUE(reference.Ok) << reference.Error;
   }
   const Rendered r = RunFilter(piece, s);
@@ -63,6 +60,71 @@ void ExpectDistributedMatches(vtkDataObject* whole, const std::string& array,
     reference.Figure("SmallCells") + reference.Figure("LargeCells") +
       reference.Figure("CulledCells"));
   EXPECT_EQ(r.Figures->GetArray("Samples")->GetNumberOfTuples(), Ranks());
+}
+
+/// Renders data split by decomposition over all ranks and compares with one process.
+void ExpectDistributedMatches(vtkDataObject* whole, const std::string& array,
+  Decomposition decomposition, Settings s, bool emptyLastRank = false)
+{
+  vtkSmartPointer<vtkDataObject> piece = DecomposeInput(
+    whole, array, decomposition, Rank(), emptyLastRank ? std::max(1, Ranks() - 1) : Ranks());
+  if (emptyLastRank && Ranks() > 1 && Rank() == Ranks() - 1)
+    piece = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  s.Array = array;
+  ExpectPiecesMatch(piece, DecomposeInput(whole, array, decomposition, 0, 1), s);
+}
+
+enum class Composite
+{
+  MultiBlock,
+  PartitionedDataSet,
+  PartitionedDataSetCollection
+};
+
+/// This rank's share of whole as a composite of several blocks: pieces Rank() and
+/// Rank() + Ranks() of 2 Ranks() random pieces, and an empty block, in the given composite kind.
+vtkSmartPointer<vtkDataObject> SeveralBlocks(
+  vtkDataObject* whole, const std::string& array, Composite kind)
+{
+  const int pieces = 2 * Ranks();
+  auto a = DecomposeInput(whole, array, Decomposition::Random, Rank(), pieces);
+  auto b = DecomposeInput(whole, array, Decomposition::Random, Rank() + Ranks(), pieces);
+  vtkNew<vtkUnstructuredGrid> empty;
+  switch (kind)
+  {
+    case Composite::MultiBlock:
+    {
+      // Nested, with an empty leaf and a null one, as readers of multi-block files give.
+      auto inner = vtkSmartPointer<vtkMultiBlockDataSet>::New();
+      inner->SetBlock(0, b);
+      inner->SetBlock(1, empty);
+      auto outer = vtkSmartPointer<vtkMultiBlockDataSet>::New();
+      outer->SetBlock(0, a);
+      outer->SetBlock(1, nullptr);
+      outer->SetBlock(2, inner);
+      return outer;
+    }
+    case Composite::PartitionedDataSet:
+    {
+      auto partitioned = vtkSmartPointer<vtkPartitionedDataSet>::New();
+      partitioned->SetPartition(0, a);
+      partitioned->SetPartition(1, empty);
+      partitioned->SetPartition(2, b);
+      return partitioned;
+    }
+    case Composite::PartitionedDataSetCollection:
+    {
+      auto collection = vtkSmartPointer<vtkPartitionedDataSetCollection>::New();
+      for (vtkDataObject* block : { static_cast<vtkDataObject*>(a), static_cast<vtkDataObject*>(b) })
+      {
+        vtkNew<vtkPartitionedDataSet> partitioned;
+        partitioned->SetPartition(0, vtkDataSet::SafeDownCast(block));
+        collection->SetPartitionedDataSet(collection->GetNumberOfPartitionedDataSets(), partitioned);
+      }
+      return collection;
+    }
+  }
+  return nullptr;
 }
 } // namespace
 
@@ -107,6 +169,21 @@ TEST(Distributed, NonConvexAndRandomDomainsFromInside)
   s.Threshold = 16;
   ExpectDistributedMatches(head, "", Decomposition::Spatial, s);
   ExpectDistributedMatches(head, "", Decomposition::Random, s);
+}
+
+TEST(Distributed, CompositeInputsWithSeveralBlocksPerRank)
+{
+  auto fire = FireRoom();
+  Settings s;
+  s.Array = "t";
+  s.Threshold = 8;
+  for (Composite kind :
+    { Composite::MultiBlock, Composite::PartitionedDataSet, Composite::PartitionedDataSetCollection })
+  {
+    SCOPED_TRACE(int(kind));
+    ExpectPiecesMatch(SeveralBlocks(fire, "t", kind), DecomposeInput(fire, "t",
+      Decomposition::Contiguous, 0, 1), s);
+  }
 }
 
 TEST(Distributed, OneRankWithNoCells)
