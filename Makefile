@@ -7,7 +7,7 @@ JOBS ?= 2
 RANKS ?= 2
 MPIEXEC = mpiexec --oversubscribe $(if $(filter 0,$(shell id -u)),--allow-run-as-root,)
 
-.PHONY: all deps configure build demo test bench-core bench-mpi clean
+.PHONY: all deps configure build demo test bench-core bench-mpi bench-threshold clean
 
 all: build
 
@@ -35,6 +35,9 @@ bench-core: build
 
 bench-mpi: build
 	scripts/bench-mpi.sh $(BUILD) bench-mpi.json
+
+bench-threshold: build
+	$(MPIEXEC) -n $(RANKS) $(BUILD)/bin/hvr-bench-threshold --output bench-threshold.json
 
 clean:
 	rm -rf $(BUILD)

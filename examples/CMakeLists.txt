@@ -21,6 +21,10 @@ add_executable(hvr-bench-core hvr-bench-core.cxx)
 target_link_libraries(hvr-bench-core PRIVATE hvrInput)
 target_compile_definitions(hvr-bench-core PRIVATE HVR_DATA_DIR="${HVR_DATA_DIR}")
 
+add_executable(hvr-bench-threshold hvr-bench-threshold.cxx)
+target_link_libraries(hvr-bench-threshold PRIVATE hvrInput VTK::ParallelMPI MPI::MPI_CXX)
+target_compile_definitions(hvr-bench-threshold PRIVATE HVR_DATA_DIR="${HVR_DATA_DIR}")
+
 # The in situ mini-app, with the Catalyst adaptor and without Catalyst at all.
 foreach (catalyst IN ITEMS 1 0)
   if (catalyst)

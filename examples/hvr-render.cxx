@@ -46,7 +46,7 @@ order ray casting. With no --input it renders the built-in MRI head as tetrahedr
   --mri-stride S        subsampling of the built-in head (default 5: 1.6 M tetrahedra)
   --array NAME          point or cell array to render (default: the active scalars)
   --mode M              object | image | hybrid (default hybrid)
-  --threshold T         small-cell threshold for hybrid, in estimated samples (default 64)
+  --threshold T         small-cell threshold for hybrid, in estimated samples (default 1024)
   --samples-per-ray N   depth samples per ray (default 1000)
   --size WxH            image size (default 512x512)
   --camera C            zoom-out | mid-zoom | zoom-in | inside (default mid-zoom), or

@@ -60,7 +60,7 @@ public:
 
   ///@{
   /// Cells with fewer estimated samples are small (object order); used in HYBRID mode.
-  /// Default 64 (docs/performance.md says why).
+  /// Default 1024, hvr::DefaultSmallCellThreshold (docs/performance.md says why).
   vtkSetClampMacro(SmallCellThreshold, double, 1.0, VTK_DOUBLE_MAX);
   vtkGetMacro(SmallCellThreshold, double);
   ///@}
@@ -169,7 +169,7 @@ protected:
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   int Mode = HYBRID;
-  double SmallCellThreshold = 64.0;
+  double SmallCellThreshold = 1024.0;
   int SamplesPerRay = 1000;
   int ImageSize[2] = { 512, 512 };
   int CameraMode = CAMERA_MID_ZOOM;

@@ -65,11 +65,11 @@
       </IntVectorProperty>
 
       <DoubleVectorProperty name="SmallCellThreshold" command="SetSmallCellThreshold"
-                            number_of_elements="1" default_values="64">
+                            number_of_elements="1" default_values="1024">
         <DoubleRangeDomain name="range" min="1" />
         <Documentation>
           In hybrid mode, a cell whose estimated samples (pixels covered times depth samples
-          overlapped) are fewer than this is small. Default 64 (docs/performance.md).
+          overlapped) are fewer than this is small. Default 1024 (docs/performance.md).
         </Documentation>
       </DoubleVectorProperty>
 

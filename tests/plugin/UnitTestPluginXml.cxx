@@ -6,6 +6,8 @@
 
 #include "vtkHybridVolumeRenderer.h"
 
+#include "hvr/RenderPipeline.h"
+
 #include <gtest/gtest.h>
 
 #include <vtkNew.h>
@@ -111,4 +113,6 @@ TEST(PluginXml, EveryPropertyIsASetterWithTheCxxDefaultAndDocumented)
   for (const std::string& o : others)
     EXPECT_TRUE(seen.count(o)) << o << " has no property in the XML";
   EXPECT_STREQ(filter->GetColorMapPresetFile(), "");
+  // The command-line renderer's default is the kernels' constant; the filter's must be too.
+  EXPECT_EQ(filter->GetSmallCellThreshold(), hvr::DefaultSmallCellThreshold);
 }

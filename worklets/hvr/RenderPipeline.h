@@ -31,7 +31,7 @@ RenderMode ParseRenderMode(const std::string& name);
 const char* RenderModeName(RenderMode mode);
 
 /// The hybrid default: cells with fewer estimated samples are sampled in object order.
-constexpr double DefaultSmallCellThreshold = 64.0;
+constexpr double DefaultSmallCellThreshold = 1024.0;
 
 /// Object order: infinity; image order: 1; hybrid: the given threshold.
 double EffectiveThreshold(RenderMode mode, double threshold);
