@@ -115,9 +115,11 @@ int main(int argc, char* argv[])
     largeRate[threads - 1] = double(c.Samples) / (c.SamplingSeconds + c.PartialCompositeSeconds);
     samplesPerCell = double(c.Samples) / double(r.Statistics.LargeCells);
     std::printf("large cells, %d thread(s): %.1f M samples/s (%.1f M per core), %.0f samples a "
-                "cell, %zu tetrahedra\n",
+                "cell, %zu tetrahedra; sampling %.0f%%, partial composites %.0f%% of the time\n",
       threads, largeRate[threads - 1] / 1e6, largeRate[threads - 1] / threads / 1e6,
-      samplesPerCell, coarse.Connectivity.size() / 4);
+      samplesPerCell, coarse.Connectivity.size() / 4,
+      100 * c.SamplingSeconds / (c.SamplingSeconds + c.PartialCompositeSeconds),
+      100 * c.PartialCompositeSeconds / (c.SamplingSeconds + c.PartialCompositeSeconds));
   }
 
   // Small cells: the head at stride 2 (25 M tetrahedra would be too many here; stride 3 gives

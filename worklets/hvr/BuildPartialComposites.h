@@ -55,23 +55,46 @@ struct BuildPartialComposites
       if (k > last)
         break;
       const int start = k;
-      float r = 0.f, g = 0.f, b = 0.f, a = 0.f;
-      for (; k <= last && !std::isnan(column[k]); ++k)
+      int end = k;
+      while (end + 1 <= last && !std::isnan(column[end + 1]))
+        ++end;
+      k = end + 1;
+      float r = 0.f, g = 0.f, b = 0.f;
+      // Equation (1) through the transmittance T = 1 - A: each sample multiplies it by
+      // 1 - a_in = 2^(log2(1 - a) Step |D| / UnitDistance), so after sample k it is 2^S_k with
+      // S_k the running sum of the exponents, and the sample's weight (1 - A) a_in is
+      // T_{k-1} - T_k. The only chain from sample to sample is then the sum, one addition,
+      // and the lookups and the powers of two run as vector loops over a chunk of the run.
+      float exponent = 0.f, transmittance = 1.f;
+      for (int chunk = start; chunk <= end && exponent >= -40.f; chunk += Chunk)
       {
-        float cr, cg, cb, logTransparency;
-        this->Table.Lookup(column[k], cr, cg, cb, logTransparency);
-        const float alpha = 1.f - FastExp2(logTransparency * distanceRatio);
-        const float weight = (1.f - a) * alpha;
-        r += weight * cr;
-        g += weight * cg;
-        b += weight * cb;
-        a += weight;
+        // Below 2^-40 the rest of the run adds nothing in float precision.
+        const int n = end - chunk + 1 < Chunk ? end - chunk + 1 : Chunk;
+        float cr[Chunk], cg[Chunk], cb[Chunk], power[Chunk];
+        this->Table.LookupRun(column + chunk, n, cr, cg, cb, power);
+        for (int j = 0; j < n; ++j)
+        {
+          exponent += power[j] * distanceRatio;
+          power[j] = exponent;
+        }
+        for (int j = 0; j < n; ++j)
+          power[j] = FastExp2(power[j]);
+        for (int j = 0; j < n; ++j)
+        {
+          const float weight = transmittance - power[j];
+          r += weight * cr[j];
+          g += weight * cg[j];
+          b += weight * cb[j];
+          transmittance = power[j];
+        }
       }
+      const float a = 1.f - transmittance;
       if (a > 0.f)
         out.push_back({ r, g, b, a, l.GlobalIndex(pixel, start), l.GlobalIndex(pixel, k - 1) });
     }
   }
 
+  static constexpr int Chunk = 64;
   const SampleLattice& Lattice;
   const TransferFunctionTable& Table;
   PixelWindow Tile;

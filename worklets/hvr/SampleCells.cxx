@@ -18,6 +18,44 @@ double Seconds(Clock::time_point a, Clock::time_point b)
 {
   return std::chrono::duration<double>(b - a).count();
 }
+
+struct TileTimes
+{
+  std::uint64_t Samples = 0;
+  double Sampling = 0, Partials = 0;
+};
+
+// The hot loop of every pass: sample one tile's cells, then build its partial composites. Built
+// twice, for AVX2 and for the baseline, and chosen when the library loads (GCC function
+// multi-versioning): the fill and lookup loops vectorise, with the same operations in the same
+// order on every element, so both builds give the same numbers.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+TileTimes SampleTile(const TetMesh& mesh, const std::uint32_t* cells, std::size_t count,
+  const CellFootprint* footprints, const SampleLattice& lattice,
+  const TransferFunctionTable& table, const PixelWindow& tile, TileSampleBuffer& buffer,
+  std::vector<PartialComposite>& out)
+{
+  TileTimes times;
+  buffer.Prepare(TileSize * TileSize, lattice.SamplesPerRay);
+  const Clock::time_point t0 = Clock::now();
+  const worklet::SampleCells sample(mesh, lattice, tile, buffer);
+  for (std::size_t p = 0; p < count; ++p)
+  {
+    const CellFootprint& f = footprints[cells[p]];
+    times.Samples += sample(cells[p], f.X0, f.X1, f.Y0, f.Y1);
+  }
+  const Clock::time_point t1 = Clock::now();
+  const worklet::BuildPartialComposites build(lattice, table, tile, buffer);
+  const int pixels = tile.Width() * tile.Height();
+  for (int local = 0; local < pixels; ++local)
+    build(local, out);
+  buffer.Clear(pixels);
+  times.Sampling = Seconds(t0, t1);
+  times.Partials = Seconds(t1, Clock::now());
+  return times;
+}
 } // namespace
 
 std::vector<PartialComposite> SampleCellsInWindow(const device::Invoker& invoker,
@@ -89,26 +127,12 @@ std::vector<PartialComposite> SampleCellsInWindow(const device::Invoker& invoker
     tile.X1 = std::min(tile.X0 + TileSize, window.X1);
     tile.Y1 = std::min(tile.Y0 + TileSize, window.Y1);
     TileSampleBuffer& buffer = buffers.Local();
-    buffer.Prepare(TileSize * TileSize, lattice.SamplesPerRay);
-    const Clock::time_point t0 = Clock::now();
-    const worklet::SampleCells sample(mesh, lattice, tile, buffer);
-    std::uint64_t samples = 0;
-    for (std::size_t p = tileStart[t]; p < tileStart[t + 1]; ++p)
-    {
-      const std::uint32_t cell = cellOfPair[p];
-      const CellFootprint& f = footprints[cell];
-      samples += sample(cell, f.X0, f.X1, f.Y0, f.Y1);
-    }
-    const Clock::time_point t1 = Clock::now();
-    const worklet::BuildPartialComposites build(lattice, table, tile, buffer);
-    const int pixels = tile.Width() * tile.Height();
-    for (int local = 0; local < pixels; ++local)
-      build(local, tilePartials[t]);
-    buffer.Clear(pixels);
-    const Clock::time_point t2 = Clock::now();
+    const TileTimes times = SampleTile(mesh, cellOfPair.data() + tileStart[t],
+      tileStart[t + 1] - tileStart[t], footprints, lattice, table, tile, buffer, tilePartials[t]);
+    const std::uint64_t samples = times.Samples;
+    tileSamplingTime[t] = times.Sampling;
+    tilePartialTime[t] = times.Partials;
     tileSamples[t] = samples;
-    tileSamplingTime[t] = Seconds(t0, t1);
-    tilePartialTime[t] = Seconds(t1, t2);
     const std::size_t finished = ++done;
     if (progress && (finished % 64 == 0 || finished == tiles))
     {

@@ -163,16 +163,21 @@ struct SampleCells
           b[i] = Dot(g[i], d);
           const double tolerance = 1e-9 * (1.0 + std::fabs(a[i]));
           const double strict = 1e-9 * (1.0 + std::fabs(a[i]) + std::fabs(farthest * b[i]));
-          // l_i(s) >= t bounds s from below where b_i > 0, from above where b_i < 0.
+          // l_i(s) >= t bounds s from below where b_i > 0, from above where b_i < 0. (Inline
+          // comparisons rather than std::fmax, which is a library call; none of these is NaN.)
           if (b[i] > 0.0)
           {
-            enter = std::fmax(enter, -(a[i] + tolerance) / b[i]);
-            inner0 = std::fmax(inner0, (strict - a[i]) / b[i]);
+            const double r = 1.0 / b[i];
+            const double from = -(a[i] + tolerance) * r, innerFrom = (strict - a[i]) * r;
+            enter = from > enter ? from : enter;
+            inner0 = innerFrom > inner0 ? innerFrom : inner0;
           }
           else if (b[i] < 0.0)
           {
-            leave = std::fmin(leave, -(a[i] + tolerance) / b[i]);
-            inner1 = std::fmin(inner1, (strict - a[i]) / b[i]);
+            const double r = 1.0 / b[i];
+            const double to = -(a[i] + tolerance) * r, innerTo = (strict - a[i]) * r;
+            leave = to < leave ? to : leave;
+            inner1 = innerTo < inner1 ? innerTo : inner1;
           }
           else
           {
@@ -205,9 +210,24 @@ struct SampleCells
             last = k;
             ++written;
           }
+        // The samples strictly inside: a prefix of [middle, k1] (depth grows with k), found
+        // from the index arithmetic and settled with the same test the loop would make, then
+        // filled by a loop without a test, which the compiler vectorises.
         const int middle = k;
-        for (; k <= k1 && l.Depth(k) < inner1; ++k)
-          column[k] = float(fa + l.Depth(k) * fb);
+        int stop = k1 + 1;
+        if (inner1 < HUGE_VAL)
+        {
+          int from, to;
+          l.DepthIndexRange(-HUGE_VAL, inner1, from, to);
+          stop = to + 1 < middle ? middle : (to + 1 > k1 + 1 ? k1 + 1 : to + 1);
+          while (stop > middle && !(l.Depth(stop - 1) < inner1))
+            --stop;
+          while (stop <= k1 && l.Depth(stop) < inner1)
+            ++stop;
+        }
+        const double near = l.Near, step = l.Step;
+        for (; k < stop; ++k)
+          column[k] = float(fa + (near + (k + 0.5) * step) * fb);
         if (k > middle)
         {
           first = std::min(first, middle);

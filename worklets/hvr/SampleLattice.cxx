@@ -123,21 +123,8 @@ SampleLattice SampleLattice::Make(
     zmax = zmin + scale; // all data behind the eye: an empty but valid lattice
   l.Near = zmin;
   l.Step = (zmax - zmin) / samplesPerRay;
+  l.InverseStep = 1.0 / l.Step;
   return l;
-}
-
-void SampleLattice::DepthIndexRange(double zmin, double zmax, int& first, int& last) const
-{
-  const double a = std::ceil((zmin - this->Near) / this->Step - 0.5);
-  const double b = std::floor((zmax - this->Near) / this->Step - 0.5);
-  // Clamped before the conversion: an unbounded ray interval gives infinite a or b.
-  first = int(std::min(std::max(a, 0.0), double(this->SamplesPerRay)));
-  last = int(std::max(std::min(b, double(this->SamplesPerRay - 1)), -1.0));
-  if (std::isnan(a) || std::isnan(b))
-  {
-    first = 0;
-    last = -1;
-  }
 }
 
 } // namespace hvr

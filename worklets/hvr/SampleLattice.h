@@ -57,6 +57,7 @@ struct SampleLattice
   Vec3 Forward, Right, Up; ///< orthonormal
   double TanHalfWidth = 0, TanHalfHeight = 0;
   double Near = 0, Step = 0;
+  double InverseStep = 0; ///< 1 / Step
 
   /// Throws hvr::Error when the sizes are out of range (the global index must fit 32 bits) or
   /// the camera is degenerate. bounds = {xmin, xmax, ymin, ymax, zmin, zmax} of the whole data.
@@ -93,8 +94,30 @@ struct SampleLattice
     py = (Dot(d, this->Up) / depth / this->TanHalfHeight + 1.0) * 0.5 * this->Height - 0.5;
   }
 
-  /// First and last depth index whose depth lies in [zmin, zmax] (empty when first > last).
-  void DepthIndexRange(double zmin, double zmax, int& first, int& last) const;
+  /// First and last depth index whose depth lies in [zmin, zmax] (empty when first > last), to
+  /// within rounding (callers that need the exact set widen it by one index and test).
+  void DepthIndexRange(double zmin, double zmax, int& first, int& last) const
+  {
+    const double a = (zmin - this->Near) * this->InverseStep - 0.5;
+    const double b = (zmax - this->Near) * this->InverseStep - 0.5;
+    if (a != a || b != b)
+    {
+      first = 0;
+      last = -1;
+      return;
+    }
+    // Clamped before the conversion (an unbounded ray interval gives an infinite a or b); then
+    // ceil and floor by truncation, which the library calls would cost more than the rest.
+    const double top = double(this->SamplesPerRay);
+    const double ca = a < -1.0 ? -1.0 : (a > top ? top : a);
+    const double cb = b < -1.0 ? -1.0 : (b > top ? top : b);
+    int ia = int(ca);
+    ia += double(ia) < ca ? 1 : 0;
+    int ib = int(cb);
+    ib -= double(ib) > cb ? 1 : 0;
+    first = ia < 0 ? 0 : ia;
+    last = ib > this->SamplesPerRay - 1 ? this->SamplesPerRay - 1 : ib;
+  }
 
   std::uint32_t GlobalIndex(std::size_t pixel, int k) const
   {

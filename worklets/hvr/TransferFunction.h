@@ -23,11 +23,15 @@ namespace hvr
 /// 2^x for x <= 0, to about 2e-7 relative: x = n + f with n an integer and |f| <= 1/2, 2^n from
 /// the exponent bits, 2^f from its degree-6 Taylor polynomial (the next term is below 1.3e-7).
 /// The per-sample opacity correction needs it, and the library exp2f is several times slower.
+/// Branch-free (0 below -125 by a select), so loops of it vectorise.
 inline float FastExp2(float x)
 {
-  if (x < -125.f)
-    return 0.f;
-  const float n = std::nearbyint(x);
+  // n = floor(x + 1/2) by truncation (x + 1/2 may be negative), cheaper than nearbyint; x is
+  // clamped first so that the conversion stays in range.
+  const float half = (x < -126.f ? -126.f : x) + 0.5f;
+  int truncated = int(half);
+  truncated -= float(truncated) > half ? 1 : 0;
+  const float n = float(truncated);
   const float f = x - n;
   float p = 1.5403530e-4f;
   p = p * f + 1.3333558e-3f;
@@ -39,7 +43,7 @@ inline float FastExp2(float x)
   const std::uint32_t bits = std::uint32_t(int(n) + 127) << 23;
   float scale;
   std::memcpy(&scale, &bits, sizeof scale);
-  return p * scale;
+  return x < -125.f ? 0.f : p * scale;
 }
 
 struct ColorPoint
@@ -108,6 +112,28 @@ public:
     g = e[1] + w * (e[5] - e[1]);
     b = e[2] + w * (e[6] - e[2]);
     logTransparency = e[3] + w * (e[7] - e[3]);
+  }
+
+  /// Lookup of n values at once, into separate arrays: the loop has no branch and no call, so
+  /// the compiler vectorises it (with gathers on AVX2), with the same operations as Lookup.
+  void LookupRun(const float* __restrict values, int n, float* __restrict r,
+    float* __restrict g, float* __restrict b, float* __restrict logTransparency) const
+  {
+    const float* __restrict entries = this->Entries.data();
+    const float minimum = this->Minimum, inverseStep = this->InverseStep;
+    for (int j = 0; j < n; ++j)
+    {
+      float t = (values[j] - minimum) * inverseStep;
+      t = t < 0.f ? 0.f : (t > float(TableSize - 1) ? float(TableSize - 1) : t);
+      int i = int(t);
+      i = i > TableSize - 2 ? TableSize - 2 : i;
+      const float w = t - float(i);
+      const float* e = entries + 4 * i;
+      r[j] = e[0] + w * (e[4] - e[0]);
+      g[j] = e[1] + w * (e[5] - e[1]);
+      b[j] = e[2] + w * (e[6] - e[2]);
+      logTransparency[j] = e[3] + w * (e[7] - e[3]);
+    }
   }
 
   /// True when every scalar in [low, high] maps to zero opacity.
