@@ -13,3 +13,7 @@ add_library(hvrWorklets STATIC
 target_include_directories(hvrWorklets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hvrWorklets PUBLIC TBB::tbb)
 set_target_properties(hvrWorklets PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# The kernels raise and test no floating-point exceptions; without this, GCC keeps the float
+# comparisons of the sampling and compositing loops as branches, and those loops do not
+# vectorise. It changes no value (no reassociation, no contraction).
+set_source_files_properties(hvr/SampleCells.cxx PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")

@@ -124,6 +124,8 @@ SampleLattice SampleLattice::Make(
   l.Near = zmin;
   l.Step = (zmax - zmin) / samplesPerRay;
   l.InverseStep = 1.0 / l.Step;
+  l.TwoOverWidth = 2.0 / width;
+  l.TwoOverHeight = 2.0 / height;
   return l;
 }
 

@@ -56,6 +56,7 @@ struct SampleLattice
   Vec3 Eye;
   Vec3 Forward, Right, Up; ///< orthonormal
   double TanHalfWidth = 0, TanHalfHeight = 0;
+  double TwoOverWidth = 0, TwoOverHeight = 0; ///< 2 / Width, 2 / Height
   double Near = 0, Step = 0;
   double InverseStep = 0; ///< 1 / Step
 
@@ -68,8 +69,9 @@ struct SampleLattice
 
   Vec3 RayDirection(int x, int y) const
   {
-    const double sx = ((x + 0.5) / this->Width * 2.0 - 1.0) * this->TanHalfWidth;
-    const double sy = ((y + 0.5) / this->Height * 2.0 - 1.0) * this->TanHalfHeight;
+    // Every cell calls this for its pixels, so it multiplies rather than divides.
+    const double sx = ((x + 0.5) * this->TwoOverWidth - 1.0) * this->TanHalfWidth;
+    const double sy = ((y + 0.5) * this->TwoOverHeight - 1.0) * this->TanHalfHeight;
     return { this->Forward.X + sx * this->Right.X + sy * this->Up.X,
       this->Forward.Y + sx * this->Right.Y + sy * this->Up.Y,
       this->Forward.Z + sx * this->Right.Z + sy * this->Up.Z };

@@ -20,19 +20,17 @@
 namespace hvr
 {
 
-/// 2^x for x <= 0, to about 2e-7 relative: x = n + f with n an integer and |f| <= 1/2, 2^n from
-/// the exponent bits, 2^f from its degree-6 Taylor polynomial (the next term is below 1.3e-7).
-/// The per-sample opacity correction needs it, and the library exp2f is several times slower.
-/// Branch-free (0 below -125 by a select), so loops of it vectorise.
+/// 2^x for x <= 0, to about 2e-7 relative: x = n + f with n the nearest integer and |f| <= 1/2,
+/// 2^n from the exponent bits, 2^f from its degree-6 Taylor polynomial (the next term is below
+/// 1.3e-7). The per-sample opacity correction needs it, and the library exp2f is several times
+/// slower. Below -126 it returns about 2^-126 (1e-38), which stands for zero. It has no branch
+/// and no comparison other than one max, so loops of it vectorise.
 inline float FastExp2(float x)
 {
-  // n = floor(x + 1/2) by truncation (x + 1/2 may be negative), cheaper than nearbyint; x is
-  // clamped first so that the conversion stays in range.
-  const float half = (x < -126.f ? -126.f : x) + 0.5f;
-  int truncated = int(half);
-  truncated -= float(truncated) > half ? 1 : 0;
-  const float n = float(truncated);
-  const float f = x - n;
+  const float clamped = x > -126.f ? x : -126.f;
+  // Nearest integer: adding and taking away 1.5 * 2^23 rounds away the fraction.
+  const float n = (clamped + 12582912.f) - 12582912.f;
+  const float f = clamped - n;
   float p = 1.5403530e-4f;
   p = p * f + 1.3333558e-3f;
   p = p * f + 9.6181291e-3f;
@@ -43,7 +41,7 @@ inline float FastExp2(float x)
   const std::uint32_t bits = std::uint32_t(int(n) + 127) << 23;
   float scale;
   std::memcpy(&scale, &bits, sizeof scale);
-  return x < -125.f ? 0.f : p * scale;
+  return p * scale;
 }
 
 struct ColorPoint
@@ -105,7 +103,7 @@ public:
   {
     const float t = this->Position(value);
     int i = int(t);
-    i = i > TableSize - 2 ? TableSize - 2 : i;
+    i = i < TableSize - 2 ? i : TableSize - 2;
     const float w = t - float(i);
     const float* e = &this->Entries[4 * i];
     r = e[0] + w * (e[4] - e[0]);
@@ -123,10 +121,13 @@ public:
     const float minimum = this->Minimum, inverseStep = this->InverseStep;
     for (int j = 0; j < n; ++j)
     {
+      // Written as x > y ? x : y, which compiles to maxss and minss: the nested form of the
+      // same clamp compiles to branches, twice as slow.
       float t = (values[j] - minimum) * inverseStep;
-      t = t < 0.f ? 0.f : (t > float(TableSize - 1) ? float(TableSize - 1) : t);
+      t = t > 0.f ? t : 0.f;
+      t = t < float(TableSize - 1) ? t : float(TableSize - 1);
       int i = int(t);
-      i = i > TableSize - 2 ? TableSize - 2 : i;
+      i = i < TableSize - 2 ? i : TableSize - 2;
       const float w = t - float(i);
       const float* e = entries + 4 * i;
       r[j] = e[0] + w * (e[4] - e[0]);
@@ -150,8 +151,9 @@ private:
   /// Table position of a value, clamped to [0, TableSize - 1].
   float Position(float value) const
   {
-    const float t = (value - this->Minimum) * this->InverseStep;
-    return t < 0.f ? 0.f : (t > float(TableSize - 1) ? float(TableSize - 1) : t);
+    float t = (value - this->Minimum) * this->InverseStep;
+    t = t > 0.f ? t : 0.f;
+    return t < float(TableSize - 1) ? t : float(TableSize - 1);
   }
 };
 
