@@ -27,7 +27,8 @@ def default_plugin():
 
 
 def make_parser(description):
-    p = argparse.ArgumentParser(description=description)
+    p = argparse.ArgumentParser(description=description,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--input", required=True,
                    help="data file ParaView can open (.vtu, .pvtu, .vti, .ex2, ...)")
     p.add_argument("--array", required=True, help="point or cell array to render")
