@@ -36,6 +36,7 @@ foreach (catalyst IN ITEMS 1 0)
     set(target hvr-miniapp-nocatalyst)
   endif ()
   add_executable(${target} catalyst/hvr-miniapp.cxx)
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${target} PRIVATE hvrXMLReparseFix VTK::CommonDataModel VTK::ParallelMPI
     VTK::IOParallelXML MPI::MPI_CXX)
   target_link_options(${target} PRIVATE "LINKER:--no-as-needed")

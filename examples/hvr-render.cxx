@@ -2,6 +2,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // hvr-render: the command-line renderer. Under mpiexec every rank takes part.
 
+#include "hvrCommandLine.h"
 #include "hvrInput.h"
 #include "hvrImageFiles.h"
 #include "vtkHybridVolumeRenderer.h"
@@ -92,14 +93,6 @@ std::vector<double> Numbers(const std::string& text, const std::string& option)
   return values;
 }
 
-int Integer(const std::string& text, const std::string& option)
-{
-  char* end = nullptr;
-  const long v = std::strtol(text.c_str(), &end, 10);
-  if (text.empty() || *end != '\0')
-    throw hvr::Error(option + " takes an integer, not '" + text + "'");
-  return int(v);
-}
 
 Options Parse(int argc, char* argv[])
 {
@@ -107,17 +100,13 @@ Options Parse(int argc, char* argv[])
   for (int i = 1; i < argc; ++i)
   {
     const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc)
-        throw hvr::Error(a + " needs a value (see --help)");
-      return argv[++i];
-    };
+    auto value = [&] { return hvr::commandline::Value(argc, argv, i); };
     if (a == "--help" || a == "-h")
       o.Help = true;
     else if (a == "--input")
       o.Input = value();
     else if (a == "--mri-stride")
-      o.Stride = Integer(value(), a);
+      o.Stride = hvr::commandline::Integer(value(), a);
     else if (a == "--array")
       o.Array = value();
     else if (a == "--mode")
@@ -128,16 +117,9 @@ Options Parse(int argc, char* argv[])
       o.Threshold = (v == "inf" || v == "infinite") ? HUGE_VAL : Numbers(v, a).at(0);
     }
     else if (a == "--samples-per-ray")
-      o.SamplesPerRay = Integer(value(), a);
+      o.SamplesPerRay = hvr::commandline::Integer(value(), a);
     else if (a == "--size")
-    {
-      const std::string v = value();
-      const auto x = v.find('x');
-      if (x == std::string::npos)
-        throw hvr::Error("--size takes WxH, for example 1024x768, not '" + v + "'");
-      o.Width = Integer(v.substr(0, x), a);
-      o.Height = Integer(v.substr(x + 1), a);
-    }
+      hvr::commandline::Size(value(), a, o.Width, o.Height);
     else if (a == "--camera")
       o.Camera = value();
     else if (a == "--tf")
@@ -154,7 +136,7 @@ Options Parse(int argc, char* argv[])
     else if (a == "--device")
       o.Device = value();
     else if (a == "--threads")
-      o.Threads = Integer(value(), a);
+      o.Threads = hvr::commandline::Integer(value(), a);
     else if (a == "--decomposition")
       o.Decomposition = value();
     else if (a == "--output")

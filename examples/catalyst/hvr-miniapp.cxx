@@ -30,6 +30,8 @@
 #include "vtkHybridVolumeRenderer.h"
 #endif
 
+#include "hvrCommandLine.h"
+
 #include <vtkCellArray.h>
 #include <vtkCellType.h>
 #include <vtkDoubleArray.h>
@@ -55,6 +57,8 @@
 
 namespace
 {
+
+namespace commandline = hvr::commandline;
 
 const char* Usage = R"(usage: mpiexec -n P hvr-miniapp [options]
 
@@ -84,37 +88,23 @@ struct Options
   bool Help = false;
 };
 
-int Integer(const std::string& text, const std::string& option, int minimum)
-{
-  char* end = nullptr;
-  const long value = std::strtol(text.c_str(), &end, 10);
-  if (text.empty() || *end || value < minimum || value > 1 << 20)
-    throw std::runtime_error(option + " takes an integer of at least " +
-      std::to_string(minimum) + ", not '" + text + "'");
-  return int(value);
-}
-
 Options Parse(int argc, char** argv)
 {
   Options o;
   for (int i = 1; i < argc; ++i)
   {
     const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc)
-        throw std::runtime_error(a + " needs a value (see --help)");
-      return argv[++i];
-    };
+    auto value = [&] { return commandline::Value(argc, argv, i); };
     if (a == "--help")
       o.Help = true;
     else if (a == "--points")
-      o.Points = Integer(value(), a, 3);
+      o.Points = commandline::Integer(value(), a, 3);
     else if (a == "--steps")
-      o.Steps = Integer(value(), a, 1);
+      o.Steps = commandline::Integer(value(), a, 1);
     else if (a == "--output-every")
-      o.OutputEvery = Integer(value(), a, 1);
+      o.OutputEvery = commandline::Integer(value(), a, 1);
     else if (a == "--samples-per-ray")
-      o.SamplesPerRay = Integer(value(), a, 1);
+      o.SamplesPerRay = commandline::Integer(value(), a, 1);
     else if (a == "--decomposition")
       o.Decomposition = value();
     else if (a == "--pipeline")
@@ -130,14 +120,7 @@ Options Parse(int argc, char** argv)
     else if (a == "--mode")
       o.Mode = value();
     else if (a == "--size")
-    {
-      const std::string v = value();
-      const auto x = v.find('x');
-      if (x == std::string::npos)
-        throw std::runtime_error("--size takes WxH, not '" + v + "'");
-      o.Width = Integer(v.substr(0, x), a, 1);
-      o.Height = Integer(v.substr(x + 1), a, 1);
-    }
+      commandline::Size(value(), a, o.Width, o.Height);
     else
       throw std::runtime_error("unknown option '" + a + "' (see --help)");
   }

@@ -31,9 +31,7 @@ def main():
     p = hvrtest.parser(__doc__)
     p.add_argument("--miniapp", required=True)
     p.add_argument("--miniapp-nocatalyst", required=True)
-    args = hvrtest.setup(p.parse_args())
-    for name in os.listdir(args.workdir):
-        os.remove(os.path.join(args.workdir, name))
+    args = hvrtest.setup(p.parse_args(), clean=True)
     size, samples = (120, 90), 300
     w = lambda name: os.path.join(args.workdir, name)
     env = hvrtest.environment(args)

@@ -16,9 +16,7 @@ def main():
     p = hvrtest.parser(__doc__)
     p.add_argument("--paraview", required=True)
     p.add_argument("--xvfb-run", required=True)
-    args = hvrtest.setup(p.parse_args())
-    for name in os.listdir(args.workdir):
-        os.remove(os.path.join(args.workdir, name))
+    args = hvrtest.setup(p.parse_args(), clean=True)
     env = hvrtest.environment(args)
     env["HVR_GUI_WORKDIR"] = args.workdir
     env["HVR_GUI_INPUT"] = os.path.join(args.data_dir, "disk_out_ref.ex2")

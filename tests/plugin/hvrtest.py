@@ -30,8 +30,13 @@ def parser(description):
     return p
 
 
-def setup(args):
+def setup(args, clean=False):
+    """Makes the work folder (emptied first with clean=True, for tests that check which files
+    appear) and splits the mpiexec command."""
     os.makedirs(args.workdir, exist_ok=True)
+    if clean:
+        for name in os.listdir(args.workdir):
+            os.remove(os.path.join(args.workdir, name))
     args.mpiexec = shlex.split(args.mpiexec)
     return args
 

@@ -1,0 +1,47 @@
+// SPDX-FileCopyrightText: HVR developers
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+// What the example programs' command lines share: an option's value, integers and WxH sizes,
+// each failing with a message that names the option and the text.
+
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+
+namespace hvr
+{
+namespace commandline
+{
+
+/// The value after option argv[i] (i moves past it).
+inline std::string Value(int argc, char** argv, int& i)
+{
+  if (i + 1 >= argc)
+    throw std::runtime_error(std::string(argv[i]) + " needs a value (see --help)");
+  return argv[++i];
+}
+
+inline int Integer(const std::string& text, const std::string& option, long minimum = -(1L << 30))
+{
+  char* end = nullptr;
+  const long v = std::strtol(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || v < minimum || v > (1L << 30))
+    throw std::runtime_error(option + " takes an integer" +
+      (minimum > -(1L << 30) ? " of at least " + std::to_string(minimum) : std::string()) +
+      ", not '" + text + "'");
+  return int(v);
+}
+
+/// WxH, both at least 1.
+inline void Size(const std::string& text, const std::string& option, int& width, int& height)
+{
+  const auto x = text.find('x');
+  if (x == std::string::npos)
+    throw std::runtime_error(option + " takes WxH, for example 1024x768, not '" + text + "'");
+  width = Integer(text.substr(0, x), option, 1);
+  height = Integer(text.substr(x + 1), option, 1);
+}
+
+} // namespace commandline
+} // namespace hvr
