@@ -69,7 +69,7 @@ in situ by HVR through ParaView Catalyst.
   --steps S             time steps (default 40)
   --output-every K      render every K steps, and the last (default 10)
   --decomposition D     slabs | interleaved (default interleaved)
-  --pipeline P          cxx | python | both | none (default cxx)
+  --pipeline P          cxx | python | both | none (default cxx; none without Catalyst)
   --script FILE         Catalyst Python script (default examples/catalyst/hvr_catalyst.py)
   --output PATTERN      C++ pipeline PNG names, printf of the step (default hvr_%06d.png)
   --output-raw PATTERN  C++ pipeline float RGBA names (default none)
@@ -83,7 +83,8 @@ in situ by HVR through ParaView Catalyst.
 struct Options
 {
   int Points = 32, Steps = 40, OutputEvery = 10, Width = 512, Height = 512, SamplesPerRay = 500;
-  std::string Decomposition = "interleaved", Pipeline = "cxx", Script, Output = "hvr_%06d.png";
+  std::string Decomposition = "interleaved", Pipeline = HVR_MINIAPP_CATALYST ? "cxx" : "none";
+  std::string Script, Output = "hvr_%06d.png";
   std::string OutputRaw, Dump, Mode = "hybrid";
   bool Help = false;
 };
