@@ -20,10 +20,9 @@ CellAssessment AssessAllCells(const device::Invoker& invoker, const TetMesh& mes
   const std::size_t n = mesh.NumberOfTets;
   result.Footprints.resize(n);
   result.Classes.resize(n);
-  result.Estimates.resize(n);
   invoker(n,
-    worklet::AssessCells(mesh, lattice, table, threshold, result.Footprints.data(),
-      result.Classes.data(), result.Estimates.data()));
+    worklet::AssessCells(
+      mesh, lattice, table, threshold, result.Footprints.data(), result.Classes.data()));
   for (CellClass c : result.Classes)
   {
     result.SmallCells += c == CellClass::Small;

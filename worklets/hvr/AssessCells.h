@@ -40,14 +40,13 @@ struct AssessCells
 {
   AssessCells(const TetMesh& mesh, const SampleLattice& lattice,
     const TransferFunctionTable& table, double threshold, CellFootprint* footprints,
-    CellClass* classes, std::uint64_t* estimates)
+    CellClass* classes)
     : Mesh(mesh)
     , Lattice(lattice)
     , Table(table)
     , Threshold(threshold)
     , Footprints(footprints)
     , Classes(classes)
-    , Estimates(estimates)
   {
   }
 
@@ -63,16 +62,16 @@ struct AssessCells
     {
       v[i] = this->Mesh.Point(c[i]);
       z[i] = Dot(v[i] - l.Eye, l.Forward);
-      zmin = std::fmin(zmin, z[i]);
-      zmax = std::fmax(zmax, z[i]);
+      zmin = Min(zmin, z[i]);
+      zmax = Max(zmax, z[i]);
     }
     auto cover = [&](const Vec3& p) {
       double px, py, depth;
       l.Project(p, px, py, depth);
-      xmin = std::fmin(xmin, px);
-      xmax = std::fmax(xmax, px);
-      ymin = std::fmin(ymin, py);
-      ymax = std::fmax(ymax, py);
+      xmin = Min(xmin, px);
+      xmax = Max(xmax, px);
+      ymin = Min(ymin, py);
+      ymax = Max(ymax, py);
     };
     // No sample lies nearer than the lattice's first plane, so the footprint is that of the part
     // of the cell beyond it: the vertices beyond, and where edges cross the plane. This keeps a
@@ -94,10 +93,10 @@ struct AssessCells
       // A hair of margin so a ray through a vertex or an edge is never left out by rounding;
       // SampleCells decides exactly which samples the cell owns.
       const double margin = 1e-6;
-      f.X0 = int(std::fmin(std::fmax(std::ceil(xmin - margin), 0.0), double(l.Width)));
-      f.X1 = int(std::fmax(std::fmin(std::floor(xmax + margin), double(l.Width - 1)), -1.0));
-      f.Y0 = int(std::fmin(std::fmax(std::ceil(ymin - margin), 0.0), double(l.Height)));
-      f.Y1 = int(std::fmax(std::fmin(std::floor(ymax + margin), double(l.Height - 1)), -1.0));
+      f.X0 = CeilClamped(xmin - margin, 0, l.Width);
+      f.X1 = FloorClamped(xmax + margin, -1, l.Width - 1);
+      f.Y0 = CeilClamped(ymin - margin, 0, l.Height);
+      f.Y1 = FloorClamped(ymax + margin, -1, l.Height - 1);
     }
     int k0, k1;
     l.DepthIndexRange(zmin - 1e-9 * std::fabs(zmin), zmax + 1e-9 * std::fabs(zmax), k0, k1);
@@ -107,12 +106,11 @@ struct AssessCells
     const std::uint64_t depths = k1 >= k0 ? std::uint64_t(k1 - k0 + 1) : 0;
     const std::uint64_t estimate = pixels * depths;
     this->Footprints[tet] = f;
-    this->Estimates[tet] = estimate;
 
     float s[4];
     this->Mesh.TetScalars(tet, s);
-    const float low = std::fmin(std::fmin(s[0], s[1]), std::fmin(s[2], s[3]));
-    const float high = std::fmax(std::fmax(s[0], s[1]), std::fmax(s[2], s[3]));
+    const float low = Min(Min(s[0], s[1]), Min(s[2], s[3]));
+    const float high = Max(Max(s[0], s[1]), Max(s[2], s[3]));
     if (estimate == 0 || this->Table.IsTransparent(low, high))
       this->Classes[tet] = CellClass::Culled;
     else
@@ -125,7 +123,6 @@ struct AssessCells
   double Threshold;
   CellFootprint* Footprints;
   CellClass* Classes;
-  std::uint64_t* Estimates;
 };
 
 } // namespace worklet
@@ -140,9 +137,8 @@ namespace hvr
 
 struct CellAssessment
 {
-  std::vector<CellFootprint> Footprints;
-  std::vector<CellClass> Classes;
-  std::vector<std::uint64_t> Estimates;
+  device::UninitializedVector<CellFootprint> Footprints;
+  device::UninitializedVector<CellClass> Classes;
   std::uint64_t SmallCells = 0, LargeCells = 0, CulledCells = 0;
 
   /// Ids of the cells of one class, in id order (count, scan, fill).

@@ -126,6 +126,8 @@ SampleLattice SampleLattice::Make(
   l.InverseStep = 1.0 / l.Step;
   l.TwoOverWidth = 2.0 / width;
   l.TwoOverHeight = 2.0 / height;
+  l.PixelsPerTanX = 0.5 * width / l.TanHalfWidth;
+  l.PixelsPerTanY = 0.5 * height / l.TanHalfHeight;
   return l;
 }
 

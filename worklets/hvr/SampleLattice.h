@@ -57,6 +57,7 @@ struct SampleLattice
   Vec3 Forward, Right, Up; ///< orthonormal
   double TanHalfWidth = 0, TanHalfHeight = 0;
   double TwoOverWidth = 0, TwoOverHeight = 0; ///< 2 / Width, 2 / Height
+  double PixelsPerTanX = 0, PixelsPerTanY = 0; ///< Width / (2 TanHalfWidth), likewise Y
   double Near = 0, Step = 0;
   double InverseStep = 0; ///< 1 / Step
 
@@ -92,8 +93,10 @@ struct SampleLattice
   {
     const Vec3 d = point - this->Eye;
     depth = Dot(d, this->Forward);
-    px = (Dot(d, this->Right) / depth / this->TanHalfWidth + 1.0) * 0.5 * this->Width - 0.5;
-    py = (Dot(d, this->Up) / depth / this->TanHalfHeight + 1.0) * 0.5 * this->Height - 0.5;
+    // One division: footprints carry a margin far above the rounding this changes.
+    const double inverse = 1.0 / depth;
+    px = Dot(d, this->Right) * inverse * this->PixelsPerTanX + 0.5 * this->Width - 0.5;
+    py = Dot(d, this->Up) * inverse * this->PixelsPerTanY + 0.5 * this->Height - 0.5;
   }
 
   /// First and last depth index whose depth lies in [zmin, zmax] (empty when first > last), to

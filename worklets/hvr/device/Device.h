@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <oneapi/tbb/enumerable_thread_specific.h>
@@ -47,6 +48,36 @@ private:
 
 /// Number of threads the Tbb device will use now.
 int MaximumConcurrency();
+
+/// An allocator whose vector resize leaves the elements uninitialised (default-initialised), for
+/// per-cell arrays that a worklet fills: then the worklet's threads are the first to touch the
+/// memory, in parallel, instead of one thread zeroing it all beforehand.
+template <typename T>
+struct UninitializedAllocator : std::allocator<T>
+{
+  template <typename U>
+  struct rebind
+  {
+    using other = UninitializedAllocator<U>;
+  };
+  UninitializedAllocator() = default;
+  template <typename U>
+  UninitializedAllocator(const UninitializedAllocator<U>&) noexcept
+  {
+  }
+  template <typename U>
+  void construct(U* p) noexcept
+  {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <typename U, typename... Args>
+  void construct(U* p, Args&&... args)
+  {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+template <typename T>
+using UninitializedVector = std::vector<T, UninitializedAllocator<T>>;
 
 /// Scratch memory owned by one thread at a time (a tile's sample buffer, for example).
 template <typename T>
