@@ -35,7 +35,8 @@ def main():
                     hvrtest.settings_options(case) +
                     ["--plugin", args.plugin, "--output", raw[:-4] + ".png", "--output-raw", raw,
                      "--timings", timings, "--quiet"], hvrtest.environment(args))
-        what = "%s on %d ranks, %s" % (os.path.basename(case["input"]), args.ranks, case["mode"])
+        what = "%s on %d rank%s, %s" % (os.path.basename(case["input"]), args.ranks,
+                                        "s" if args.ranks > 1 else "", case["mode"])
         hvrtest.assert_same_image(hvrtest.read_raw(raw, case["size"]), expected, what)
         hvrtest.assert_same_samples(hvrtest.read_timings(timings), reference, what)
 

@@ -119,8 +119,8 @@ def assert_same_samples(got, expected, what):
     """Conservation: the ranks' samples add up to the one-process count."""
     total = sum(got["per_rank"]["Samples"])
     reference = expected["per_rank"]["Samples"][0]
-    print("%s: %d samples over %d ranks, %d in one process" % (what, total, got["ranks"],
-                                                               reference), flush=True)
+    print("%s: %d samples summed over the ranks, %d in one process" % (what, total, reference),
+          flush=True)
     if total != reference:
         raise AssertionError("%s: %d samples, not %d" % (what, total, reference))
 
