@@ -9,6 +9,7 @@
 // Not a test: it asserts nothing, it measures.
 
 #include "hvrInput.h"
+#include "hvr/RenderPipeline.h"
 #include "vtkHybridVolumeRenderer.h"
 
 #include <vtkDoubleArray.h>
@@ -110,8 +111,9 @@ int main(int argc, char** argv)
   const int threads = std::max(1, int(std::thread::hardware_concurrency()) / ranks);
   filter->SetNumberOfThreads(threads);
   if (rank == 0)
-    std::printf("%d ranks x %d threads, %dx%d, 1000 samples per ray, %d repeats\n", ranks,
-      threads, width, height, repeats);
+    std::printf("%d ranks x %d threads, %dx%d, 1000 samples per ray, %d repeats; the automatic "
+                "threshold at this size is %.0f\n",
+      ranks, threads, width, height, repeats, AutomaticSmallCellThreshold(width, height));
   for (int r = 0; r < repeats; ++r)
     for (std::size_t c = 0; c < cameras.size(); ++c)
       for (std::size_t t = 0; t < thresholds.size(); ++t)

@@ -47,7 +47,8 @@ order ray casting. With no --input it renders the built-in MRI head as tetrahedr
   --mri-stride S        subsampling of the built-in head (default 5: 1.6 M tetrahedra)
   --array NAME          point or cell array to render (default: the active scalars)
   --mode M              object | image | hybrid (default hybrid)
-  --threshold T         small-cell threshold for hybrid, in estimated samples (default 1024)
+  --threshold T         small-cell threshold for hybrid, in estimated samples, or auto
+                        (default auto: a 256th of the pixels, 1024 at 512x512)
   --samples-per-ray N   depth samples per ray (default 1000)
   --size WxH            image size (default 512x512)
   --camera C            zoom-out | mid-zoom | zoom-in | inside (default mid-zoom), or
@@ -72,7 +73,7 @@ struct Options
   std::string Input, Array, Output = "hvr.png", OutputRaw, Timings, TransferFunction = "middle";
   std::string Camera = "mid-zoom", Mode = "hybrid", Device = "tbb", Decomposition = "contiguous";
   int Stride = 5, SamplesPerRay = 1000, Width = 512, Height = 512, Threads = 0;
-  double Threshold = hvr::DefaultSmallCellThreshold, UnitDistance = 0;
+  double Threshold = 0, UnitDistance = 0; ///< Threshold 0: automatic
   double Background[4] = { 0, 0, 0, 1 };
   bool Quiet = false, Help = false;
 };
@@ -114,7 +115,9 @@ Options Parse(int argc, char* argv[])
     else if (a == "--threshold")
     {
       const std::string v = value();
-      o.Threshold = (v == "inf" || v == "infinite") ? HUGE_VAL : Numbers(v, a).at(0);
+      o.Threshold = (v == "inf" || v == "infinite") ? HUGE_VAL
+        : v == "auto"                                ? 0.0
+                                                     : Numbers(v, a).at(0);
     }
     else if (a == "--samples-per-ray")
       o.SamplesPerRay = hvr::commandline::Integer(value(), a);
@@ -156,8 +159,9 @@ Options Parse(int argc, char* argv[])
 void Configure(vtkHybridVolumeRenderer* filter, const Options& o)
 {
   filter->SetMode(int(hvr::ParseRenderMode(o.Mode)));
-  if (!(o.Threshold >= 1.0))
-    throw hvr::Error("--threshold must be at least 1 (1 = image order, inf = object order)");
+  if (!(o.Threshold >= 1.0) && o.Threshold != 0.0)
+    throw hvr::Error(
+      "--threshold must be auto or at least 1 (1 = image order, inf = object order)");
   if (o.SamplesPerRay < 1)
     throw hvr::Error("--samples-per-ray must be at least 1");
   if (o.Width < 1 || o.Height < 1)
@@ -235,7 +239,10 @@ void WriteTimings(vtkFieldData* fields, const Options& o, int ranks)
   {
     std::ofstream out(partial);
     out << "{\n  \"ranks\": " << ranks << ",\n  \"mode\": \"" << o.Mode
-        << "\",\n  \"threshold\": " << (std::isfinite(o.Threshold) ? o.Threshold : -1)
+        << "\",\n  \"threshold\": "
+        << (!std::isfinite(o.Threshold) ? -1
+               : o.Threshold > 0        ? o.Threshold
+                                        : hvr::AutomaticSmallCellThreshold(o.Width, o.Height))
         << ",\n  \"size\": [" << o.Width << ", " << o.Height
         << "],\n  \"samples_per_ray\": " << o.SamplesPerRay << ",\n  \"camera\": \"" << o.Camera
         << "\",\n  \"per_rank\": {\n";

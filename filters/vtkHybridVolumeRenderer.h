@@ -59,9 +59,10 @@ public:
   ///@}
 
   ///@{
-  /// Cells with fewer estimated samples are small (object order); used in HYBRID mode.
-  /// Default 1024, hvr::DefaultSmallCellThreshold (docs/performance.md says why).
-  vtkSetClampMacro(SmallCellThreshold, double, 1.0, VTK_DOUBLE_MAX);
+  /// Cells with fewer estimated samples are small (object order); used in HYBRID mode. Default
+  /// 0: automatic, hvr::AutomaticSmallCellThreshold, a 256th of the image's pixels (1024 at
+  /// 512 x 512; docs/performance.md says why). Values between 0 and 1 count as 1.
+  vtkSetClampMacro(SmallCellThreshold, double, 0.0, VTK_DOUBLE_MAX);
   vtkGetMacro(SmallCellThreshold, double);
   ///@}
 
@@ -169,7 +170,7 @@ protected:
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   int Mode = HYBRID;
-  double SmallCellThreshold = 1024.0;
+  double SmallCellThreshold = 0.0;
   int SamplesPerRay = 1000;
   int ImageSize[2] = { 512, 512 };
   int CameraMode = CAMERA_MID_ZOOM;

@@ -65,11 +65,12 @@
       </IntVectorProperty>
 
       <DoubleVectorProperty name="SmallCellThreshold" command="SetSmallCellThreshold"
-                            number_of_elements="1" default_values="1024">
-        <DoubleRangeDomain name="range" min="1" />
+                            number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0" />
         <Documentation>
           In hybrid mode, a cell whose estimated samples (pixels covered times depth samples
-          overlapped) are fewer than this is small. Default 1024 (docs/performance.md).
+          overlapped) are fewer than this is small. Default 0: automatic, a 256th of the
+          image's pixels (1024 at 512 x 512; docs/performance.md says why).
         </Documentation>
       </DoubleVectorProperty>
 

@@ -17,12 +17,16 @@ trap 'rm -rf "$work"' EXIT
 runs=()
 printf '%-6s %-7s %-9s %9s %9s %9s %9s %9s %9s\n' ranks mode camera total assess object \
   exchange image imbalance
+cores=$(nproc)
 for ranks in 1 2 4; do
+  # One thread per core, as a user would run: the ranks share the machine's cores.
+  threads=$(( cores / ranks > 0 ? cores / ranks : 1 ))
   for mode in object image hybrid; do
     for camera in zoom-out mid-zoom zoom-in inside; do
       json="$work/$ranks-$mode-$camera.json"
       "${mpiexec[@]}" -n "$ranks" "$build/bin/hvr-render" --mode "$mode" --camera "$camera" \
-        --size "$size" --decomposition spatial --quiet --output "$work/image.png" --timings "$json"
+        --size "$size" --threads "$threads" --decomposition spatial --quiet \
+        --output "$work/image.png" --timings "$json"
       /usr/bin/python3 - "$json" "$ranks" "$mode" "$camera" <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1])); p = d["per_rank"]

@@ -33,8 +33,9 @@ def make_parser(description):
                    help="data file ParaView can open (.vtu, .pvtu, .vti, .ex2, ...)")
     p.add_argument("--array", required=True, help="point or cell array to render")
     p.add_argument("--mode", choices=sorted(MODES), default="hybrid")
-    p.add_argument("--threshold", type=float, default=1024.0,
-                   help="small-cell threshold in estimated samples (hybrid mode; default 1024)")
+    p.add_argument("--threshold", type=float, default=0.0,
+                   help="small-cell threshold in estimated samples (hybrid mode); default 0: "
+                        "automatic, a 256th of the pixels (1024 at 512x512)")
     p.add_argument("--size", default="512x512", help="image size WxH (default 512x512)")
     p.add_argument("--samples-per-ray", type=int, default=1000)
     p.add_argument("--tf", default="middle",

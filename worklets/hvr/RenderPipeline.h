@@ -30,8 +30,15 @@ enum class RenderMode
 RenderMode ParseRenderMode(const std::string& name);
 const char* RenderModeName(RenderMode mode);
 
-/// The hybrid default: cells with fewer estimated samples are sampled in object order.
-constexpr double DefaultSmallCellThreshold = 1024.0;
+/// The hybrid default threshold: cells with fewer estimated samples are sampled in object order.
+/// It is a 256th of the image's pixels, because the estimate (pixels covered x depth samples)
+/// grows with the image area. The threshold sweeps in docs/performance.md found 256 best at 256²,
+/// 1024 at 512² and 4096 at 1024².
+inline double AutomaticSmallCellThreshold(int width, int height)
+{
+  const double threshold = double(width) * double(height) / 256.0;
+  return threshold > 1.0 ? threshold : 1.0;
+}
 
 /// Object order: infinity; image order: 1; hybrid: the given threshold.
 double EffectiveThreshold(RenderMode mode, double threshold);
