@@ -9,7 +9,7 @@ After ``LoadPlugin(...)``, ``import hvr_paraview`` gives:
   opacity function into the filter, ranged to the data;
 - ``FetchImage(renderer)``: the rendered vtkImageData from rank 0, on the client;
 - ``TimingTable(image)``, ``FormatTimingTable(table)``, ``WriteTimings(table, path, **info)``;
-- ``SavePNG(image, path)``.
+- ``SavePNG(image, path)``, ``SaveRaw(image, path)``.
 """
 
 import json
@@ -115,6 +115,19 @@ def WriteTimings(table, path, **info):
     partial = path + ".part"
     with open(partial, "w") as out:
         json.dump(document, out, indent=2)
+    os.replace(partial, path)
+
+
+def SaveRaw(image, path):
+    """Writes the image's RGBAFloat array as raw little-endian floats, rows bottom up (the format
+    of hvr-render --output-raw), whole or not at all."""
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+
+    rgba = image.GetPointData().GetArray("RGBAFloat")
+    if rgba is None:
+        raise RuntimeError("the image has no RGBAFloat array; is it the filter's rank-0 output?")
+    partial = path + ".part"
+    vtk_to_numpy(rgba).astype("<f4").tofile(partial)
     os.replace(partial, path)
 
 

@@ -16,8 +16,8 @@
 //                every rank's domain several times (the paper's Fig. 1 case).
 //
 // With Catalyst (HVR_MINIAPP_CATALYST) each rank hands its piece (the lattice points, its cells
-// and the field, all wrapped without copying) to the adaptor, which runs the C++ pipeline, the
-// Python scripts, or both. Without it, the mini-app runs the simulation and prints the same
+// and the field, all wrapped without copying) to the adaptor every step; the adaptor's pipelines
+// (the C++ one, the Python scripts, or both) render the steps they want. Without it, the mini-app runs the simulation and prints the same
 // figures.
 
 #ifndef HVR_MINIAPP_CATALYST
@@ -465,6 +465,20 @@ int main(int argc, char** argv)
     double added = simulation.Step(t, dt), addedAll = 0;
     MPI_Allreduce(&added, &addedAll, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
     input += addedAll;
+    // The adaptor is offered every step; its pipelines say which steps they render (every
+    // --output-every steps, and the last, which the adaptor forces).
+    bool rendered = false;
+    double seconds = 0;
+#if HVR_MINIAPP_CATALYST
+    if (catalyst)
+    {
+      simulation.Piece->GetPointData()->GetScalars()->Modified(); // the values changed in place
+      simulation.Piece->Modified();
+      rendered = hvr::catalyst::Execute(simulation.Piece, t, step, step == options.Steps);
+      if (rendered && hvr::catalyst::CxxPipeline())
+        seconds = hvr::catalyst::CxxPipeline()->GetLastRenderSeconds();
+    }
+#endif
     const bool output = step % options.OutputEvery == 0 || step == options.Steps;
     if (!output)
       continue;
@@ -483,20 +497,9 @@ int main(int argc, char** argv)
       if (!writer->Write())
         status = 1;
     }
-    double seconds = 0;
-#if HVR_MINIAPP_CATALYST
-    if (catalyst)
-    {
-      simulation.Piece->GetPointData()->GetScalars()->Modified(); // the values changed in place
-      simulation.Piece->Modified();
-      hvr::catalyst::Execute(simulation.Piece, t, step, step == options.Steps);
-      if (hvr::catalyst::CxxPipeline())
-        seconds = hvr::catalyst::CxxPipeline()->GetLastRenderSeconds();
-    }
-#endif
     if (rank == 0)
-      std::printf("step %d t %.17g heat %.17g input %.17g max %.17g render %.4f s\n", step, t,
-        total, input, maximumAll, seconds);
+      std::printf("step %d t %.17g heat %.17g input %.17g max %.17g rendered %s %.4f s\n", step,
+        t, total, input, maximumAll, rendered ? "yes" : "no", seconds);
     std::fflush(stdout);
   }
 

@@ -8,14 +8,13 @@ rank 0. The adaptor hands it every rank's piece; all ranks run it.
 Settings come from the environment, with these defaults:
   HVR_PLUGIN                 path of HVRPlugin.so (default: the build tree's)
   HVR_CATALYST_ARRAY         point array to render (temperature)
-  HVR_CATALYST_EVERY         render every N steps, and when the adaptor forces output (10)
+  HVR_CATALYST_EVERY         render every N steps, and the steps the adaptor forces (10)
   HVR_CATALYST_OUTPUT        PNG names, printf of the step (hvr_python_%06d.png)
   HVR_CATALYST_OUTPUT_RAW    float RGBA names, printf of the step (none)
   HVR_CATALYST_SIZE          image size WxH (512x512)
   HVR_CATALYST_SAMPLES       samples per ray (500)
   HVR_CATALYST_MODE          Object order | Image order | Hybrid (Hybrid)
 """
-import array
 import os
 
 from paraview import catalyst
@@ -41,20 +40,30 @@ renderer.Mode = os.environ.get("HVR_CATALYST_MODE", "Hybrid")
 options = catalyst.Options()
 
 
+# The steps this script asked for. ParaView also executes a version 2 script on the first step
+# it sees, before the script could answer, so catalyst_execute checks.
+requested = set()
+
+
+def RequestDataDescription(description):
+    """The steps this script renders: every HVR_CATALYST_EVERY steps, and any step the adaptor
+    forces (the last). It asks for the whole mesh and every field."""
+    if description.GetForceOutput() or description.GetTimeStep() % every == 0:
+        requested.add(description.GetTimeStep())
+        grid = description.GetInputDescriptionByName("input")
+        grid.AllFieldsOn()
+        grid.GenerateMeshOn()
+
+
 def catalyst_execute(info):
-    forced = info.timestep % every != 0  # the adaptor forced the last step
+    if info.timestep not in requested:
+        return
     renderer.UpdatePipeline()
     # Every rank runs the filter; rank 0 holds the image.
     image = renderer.GetClientSideObject().GetOutputDataObject(0)
-    rgba = image.GetPointData().GetArray("RGBA")
-    if rgba is None:
+    if image.GetPointData().GetArray("RGBA") is None:
         return  # another rank, or the renderer failed and said why
     import hvr_paraview
     hvr_paraview.SavePNG(image, output % info.timestep)
     if output_raw:
-        values = image.GetPointData().GetArray("RGBAFloat")
-        partial = output_raw % info.timestep + ".part"
-        with open(partial, "wb") as f:
-            array.array("f", [values.GetValue(i) for i in range(values.GetNumberOfValues())]
-                        ).tofile(f)
-        os.replace(partial, output_raw % info.timestep)
+        hvr_paraview.SaveRaw(image, output_raw % info.timestep)

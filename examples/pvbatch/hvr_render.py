@@ -38,12 +38,7 @@ def main():
         print(hvr_paraview.FormatTimingTable(table))
     hvr_paraview.SavePNG(image, args.output)
     if args.output_raw:
-        rgba = image.GetPointData().GetArray("RGBAFloat")
-        values = [rgba.GetValue(i) for i in range(rgba.GetNumberOfValues())]
-        import array
-        with open(args.output_raw + ".part", "wb") as out:
-            array.array("f", values).tofile(out)
-        os.replace(args.output_raw + ".part", args.output_raw)
+        hvr_paraview.SaveRaw(image, args.output_raw)
     if args.timings:
         hvr_paraview.WriteTimings(table, args.timings, mode=args.mode, threshold=args.threshold,
                                   size=common.parse_size(args.size),

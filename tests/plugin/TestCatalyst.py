@@ -1,7 +1,8 @@
 # SPDX-FileCopyrightText: HVR developers
 # SPDX-License-Identifier: BSD-3-Clause
-"""In situ: the mini-app on 2 ranks, domains interleaved along the view direction, runs the C++
-Catalyst pipeline and the Catalyst Python script together. At each output step the two images
+"""In situ: the mini-app on 2 ranks, domains interleaved along the view direction, offers its
+piece to the adaptor every step; the C++ Catalyst pipeline and the Catalyst Python script run
+together and render every 10 steps and the last (forced). At each output step the two images
 are equal, they differ from the previous step's, and they equal hvr-render's image of the same
 step's data (dumped by the mini-app) rendered outside Catalyst on 2 ranks and on 1. The
 simulation conserves heat (the total changes by the source's input alone), and gives the same
@@ -14,15 +15,18 @@ import numpy as np
 
 import hvrtest
 
-STEPS, EVERY = 20, 10
+# The last step is not a multiple of EVERY: the adaptor must force it.
+STEPS, EVERY = 25, 10
+OUTPUT_STEPS = sorted(set(range(EVERY, STEPS + 1, EVERY)) | {STEPS})
 
 
 def figures(log):
     """{step: (heat, input, max)} from the mini-app's output."""
     found = {}
-    for m in re.finditer(r"^step (\d+) t \S+ heat (\S+) input (\S+) max (\S+)", log, re.M):
-        found[int(m.group(1))] = tuple(float(m.group(i)) for i in (2, 3, 4))
-    if sorted(found) != list(range(EVERY, STEPS + 1, EVERY)):
+    for m in re.finditer(r"^step (\d+) t \S+ heat (\S+) input (\S+) max (\S+) rendered (\w+)",
+                         log, re.M):
+        found[int(m.group(1))] = tuple(float(m.group(i)) for i in (2, 3, 4)) + (m.group(5),)
+    if sorted(found) != OUTPUT_STEPS:
         raise AssertionError("the mini-app reported steps %s:\n%s" % (sorted(found), log))
     return found
 
@@ -47,7 +51,9 @@ def main():
         "--output-raw", w("cxx_%06d.raw"), "--dump", w("dump_%06d")])
     run = figures(hvrtest.run(command, env))
 
-    for step, (heat, source, _) in run.items():
+    for step, (heat, source, _, rendered) in run.items():
+        if rendered != "yes":
+            raise AssertionError("step %d was not rendered" % step)
         error = abs(heat - source) / source
         print("step %d: heat %.12g, initial + source %.12g, relative difference %.2g" % (
             step, heat, source, error))
@@ -63,6 +69,15 @@ def main():
                 raise AssertionError("step %d: %s gave %s, not %s" % (
                     step, " ".join(other), again[step], run[step]))
         print("same field: %s" % " ".join(os.path.basename(c) for c in other[-9:]))
+
+    # The adaptor is offered every step; only the output steps give images.
+    for prefix in ("cxx", "python"):
+        steps = sorted(int(f[len(prefix) + 1:-4]) for f in os.listdir(args.workdir)
+                       if f.startswith(prefix + "_") and f.endswith(".raw"))
+        print("%s pipeline rendered steps %s" % (prefix, steps))
+        if steps != OUTPUT_STEPS:
+            raise AssertionError("the %s pipeline rendered steps %s, not %s" % (
+                prefix, steps, OUTPUT_STEPS))
 
     previous = None
     for step in sorted(run):

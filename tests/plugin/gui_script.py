@@ -45,10 +45,7 @@ def main():
 
     def render(name):
         image = hvr_paraview.FetchImage(renderer)
-        rgba = image.GetPointData().GetArray("RGBAFloat")
-        import array
-        array.array("f", [rgba.GetValue(i) for i in range(rgba.GetNumberOfValues())]).tofile(
-            open(os.path.join(workdir, name + ".raw"), "wb"))
+        hvr_paraview.SaveRaw(image, os.path.join(workdir, name + ".raw"))
         ExportTransferFunction(colors, opacity, "HVR GUI test " + name,
                                os.path.join(workdir, name + ".json"))
         record["renders"].append(name)
