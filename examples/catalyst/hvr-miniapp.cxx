@@ -70,7 +70,9 @@ in situ by HVR through ParaView Catalyst.
   --output-every K      render every K steps, and the last (default 10)
   --decomposition D     slabs | interleaved (default interleaved)
   --pipeline P          cxx | python | both | none (default cxx; none without Catalyst)
-  --script FILE         Catalyst Python script (default examples/catalyst/hvr_catalyst.py)
+  --script FILE         Catalyst Python script (default examples/catalyst/hvr_catalyst.py);
+                        it gets --output-every, --size, --samples-per-ray and --mode through
+                        HVR_CATALYST_EVERY, _SIZE, _SAMPLES and _MODE unless those are set
   --output PATTERN      C++ pipeline PNG names, printf of the step (default hvr_%06d.png)
   --output-raw PATTERN  C++ pipeline float RGBA names (default none)
   --size WxH            C++ pipeline image size (default 512x512)
@@ -430,8 +432,19 @@ int main(int argc, char** argv)
     adaptor.ImagePattern = options.Output;
     adaptor.RawPattern = options.OutputRaw;
     if (options.Pipeline == "python" || options.Pipeline == "both")
+    {
       adaptor.PythonScripts.push_back(
         options.Script.empty() ? std::string(HVR_MINIAPP_SCRIPT) : options.Script);
+      // The script takes its settings from the environment; give it this run's, unless the
+      // user set them.
+      setenv("HVR_CATALYST_EVERY", std::to_string(options.OutputEvery).c_str(), 0);
+      setenv("HVR_CATALYST_SIZE",
+        (std::to_string(options.Width) + "x" + std::to_string(options.Height)).c_str(), 0);
+      setenv("HVR_CATALYST_SAMPLES", std::to_string(options.SamplesPerRay).c_str(), 0);
+      setenv("HVR_CATALYST_MODE",
+        options.Mode == "object" ? "Object order" : options.Mode == "image" ? "Image order" : "Hybrid",
+        0);
+    }
     std::string error;
     if (!hvr::catalyst::Initialize(adaptor, error))
     {
