@@ -65,8 +65,10 @@ struct BuildPartialComposites
       // S_k the running sum of the exponents, and the sample's weight (1 - A) a_in is
       // T_{k-1} - T_k. The only chain from sample to sample is then the sum, one addition,
       // and the lookups and the powers of two run as vector loops over a chunk of the run.
-      float exponent = 0.f, transmittance = 1.f;
-      for (int chunk = start; chunk <= end && exponent >= -40.f; chunk += Chunk)
+      // The running sum is kept in double, so its rounding does not grow with the run's length.
+      double exponent = 0.0;
+      float transmittance = 1.f;
+      for (int chunk = start; chunk <= end && exponent >= -40.0; chunk += Chunk)
       {
         // Below 2^-40 the rest of the run adds nothing in float precision.
         const int n = end - chunk + 1 < Chunk ? end - chunk + 1 : Chunk;
@@ -74,8 +76,8 @@ struct BuildPartialComposites
         this->Table.LookupRun(column + chunk, n, cr, cg, cb, power);
         for (int j = 0; j < n; ++j)
         {
-          exponent += power[j] * distanceRatio;
-          power[j] = exponent;
+          exponent += double(power[j] * distanceRatio);
+          power[j] = float(exponent);
         }
         for (int j = 0; j < n; ++j)
           power[j] = FastExp2(power[j]);
