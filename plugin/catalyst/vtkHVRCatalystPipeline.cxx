@@ -64,6 +64,9 @@ int vtkHVRCatalystPipeline::CoProcess(vtkCPDataDescription* description)
   // Every rank renders together; the renderer agrees on errors, so all return alike.
   this->Renderer->SetController(vtkMultiProcessController::GetGlobalController());
   this->Renderer->SetInputData(input->GetGrid());
+  // A simulation may change its arrays in place without marking them modified; every step
+  // Catalyst asks for is rendered anew.
+  this->Renderer->Modified();
   this->Renderer->Update();
   vtkMultiProcessController* controller = this->Renderer->GetController();
   if (controller && controller->GetLocalProcessId() != 0)
