@@ -27,9 +27,9 @@ struct TileTimes
 
 // The hot loop of every pass: sample one tile's cells, then build its partial composites. Built
 // twice, for AVX2 and for the baseline, and chosen when the library loads (GCC function
-// multi-versioning; flatten inlines the worklets into each build): the fill and lookup loops
-// vectorise, with the same operations in the same
-// order on every element, so both builds give the same numbers.
+// multi-versioning; flatten inlines the worklets into each build). The sample fill loop and the
+// powers-of-two loop vectorise, with the same operations in the same order on every element, so
+// both builds give the same numbers.
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
 __attribute__((target_clones("avx2", "default"), flatten))
 #endif

@@ -112,8 +112,9 @@ public:
     logTransparency = e[3] + w * (e[7] - e[3]);
   }
 
-  /// Lookup of n values at once, into separate arrays: the loop has no branch and no call, so
-  /// the compiler vectorises it (with gathers on AVX2), with the same operations as Lookup.
+  /// Lookup of n values at once, into separate arrays, with the same operations as Lookup. The
+  /// loop has no branch and no call; it stays scalar (GCC 12 does not use gathers here), but it
+  /// keeps the table reads out of the compositing loop.
   void LookupRun(const float* __restrict values, int n, float* __restrict r,
     float* __restrict g, float* __restrict b, float* __restrict logTransparency) const
   {
