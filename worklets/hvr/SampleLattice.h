@@ -103,25 +103,16 @@ struct SampleLattice
   /// within rounding (callers that need the exact set widen it by one index and test).
   void DepthIndexRange(double zmin, double zmax, int& first, int& last) const
   {
+    // Clamped before the conversion: an unbounded ray interval gives an infinite bound.
     const double a = (zmin - this->Near) * this->InverseStep - 0.5;
     const double b = (zmax - this->Near) * this->InverseStep - 0.5;
+    first = CeilClamped(a, 0, this->SamplesPerRay);
+    last = FloorClamped(b, -1, this->SamplesPerRay - 1);
     if (a != a || b != b)
     {
       first = 0;
       last = -1;
-      return;
     }
-    // Clamped before the conversion (an unbounded ray interval gives an infinite a or b); then
-    // ceil and floor by truncation, which the library calls would cost more than the rest.
-    const double top = double(this->SamplesPerRay);
-    const double ca = a < -1.0 ? -1.0 : (a > top ? top : a);
-    const double cb = b < -1.0 ? -1.0 : (b > top ? top : b);
-    int ia = int(ca);
-    ia += double(ia) < ca ? 1 : 0;
-    int ib = int(cb);
-    ib -= double(ib) > cb ? 1 : 0;
-    first = ia < 0 ? 0 : ia;
-    last = ib > this->SamplesPerRay - 1 ? this->SamplesPerRay - 1 : ib;
   }
 
   std::uint32_t GlobalIndex(std::size_t pixel, int k) const

@@ -101,20 +101,12 @@ public:
   /// Colour and log2(1 - opacity) of a scalar value.
   void Lookup(float value, float& r, float& g, float& b, float& logTransparency) const
   {
-    const float t = this->Position(value);
-    int i = int(t);
-    i = i < TableSize - 2 ? i : TableSize - 2;
-    const float w = t - float(i);
-    const float* e = &this->Entries[4 * i];
-    r = e[0] + w * (e[4] - e[0]);
-    g = e[1] + w * (e[5] - e[1]);
-    b = e[2] + w * (e[6] - e[2]);
-    logTransparency = e[3] + w * (e[7] - e[3]);
+    this->LookupRun(&value, 1, &r, &g, &b, &logTransparency);
   }
 
-  /// Lookup of n values at once, into separate arrays, with the same operations as Lookup. The
-  /// loop has no branch and no call; it stays scalar (GCC 12 does not use gathers here), but it
-  /// keeps the table reads out of the compositing loop.
+  /// Lookup of n values at once, into separate arrays. The loop has no branch and no call; it
+  /// stays scalar (GCC 12 does not use gathers here), but it keeps the table reads out of the
+  /// compositing loop.
   void LookupRun(const float* __restrict values, int n, float* __restrict r,
     float* __restrict g, float* __restrict b, float* __restrict logTransparency) const
   {
@@ -122,11 +114,7 @@ public:
     const float minimum = this->Minimum, inverseStep = this->InverseStep;
     for (int j = 0; j < n; ++j)
     {
-      // Written as x > y ? x : y, which compiles to maxss and minss: the nested form of the
-      // same clamp compiles to branches, twice as slow.
-      float t = (values[j] - minimum) * inverseStep;
-      t = t > 0.f ? t : 0.f;
-      t = t < float(TableSize - 1) ? t : float(TableSize - 1);
+      const float t = ClampedPosition(values[j], minimum, inverseStep);
       int i = int(t);
       i = i < TableSize - 2 ? i : TableSize - 2;
       const float w = t - float(i);
@@ -149,12 +137,18 @@ private:
   double UnitDistance = 1.0;
   std::vector<float> Entries;           // 4 per entry
   std::vector<std::int32_t> OpaquePrefix; // OpaquePrefix[i] = entries in [0, i) with opacity > 0
-  /// Table position of a value, clamped to [0, TableSize - 1].
-  float Position(float value) const
+  /// Table position of a value, clamped to [0, TableSize - 1]. Written as x > y ? x : y, which
+  /// compiles to maxss and minss: the nested form of the same clamp compiles to branches, twice
+  /// as slow in the lookup loop.
+  static float ClampedPosition(float value, float minimum, float inverseStep)
   {
-    float t = (value - this->Minimum) * this->InverseStep;
+    float t = (value - minimum) * inverseStep;
     t = t > 0.f ? t : 0.f;
     return t < float(TableSize - 1) ? t : float(TableSize - 1);
+  }
+  float Position(float value) const
+  {
+    return ClampedPosition(value, this->Minimum, this->InverseStep);
   }
 };
 
