@@ -37,8 +37,8 @@ foreach (catalyst IN ITEMS 1 0)
   endif ()
   add_executable(${target} catalyst/hvr-miniapp.cxx)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${target} PRIVATE hvrXMLReparseFix VTK::CommonDataModel VTK::ParallelMPI
-    VTK::IOParallelXML MPI::MPI_CXX)
+  target_link_libraries(${target} PRIVATE hvrXMLReparseFix HVR::Filters VTK::CommonDataModel
+    VTK::ParallelMPI VTK::IOParallelXML MPI::MPI_CXX)
   target_link_options(${target} PRIVATE "LINKER:--no-as-needed")
   target_compile_definitions(${target} PRIVATE HVR_MINIAPP_CATALYST=${catalyst}
     HVR_MINIAPP_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/catalyst/hvr_catalyst.py")

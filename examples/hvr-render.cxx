@@ -240,9 +240,9 @@ void WriteTimings(vtkFieldData* fields, const Options& o, int ranks)
     std::ofstream out(partial);
     out << "{\n  \"ranks\": " << ranks << ",\n  \"mode\": \"" << o.Mode
         << "\",\n  \"threshold\": "
-        << (!std::isfinite(o.Threshold) ? -1
-               : o.Threshold > 0        ? o.Threshold
-                                        : hvr::AutomaticSmallCellThreshold(o.Width, o.Height))
+        << (std::isfinite(o.Threshold)
+               ? hvr::ChooseSmallCellThreshold(o.Threshold, o.Width, o.Height)
+               : -1)
         << ",\n  \"size\": [" << o.Width << ", " << o.Height
         << "],\n  \"samples_per_ray\": " << o.SamplesPerRay << ",\n  \"camera\": \"" << o.Camera
         << "\",\n  \"per_rank\": {\n";

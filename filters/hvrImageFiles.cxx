@@ -10,9 +10,17 @@
 
 #include <cstdio>
 #include <fstream>
+#include <vector>
 
 namespace hvr
 {
+
+std::string StepFileName(const std::string& pattern, long step)
+{
+  std::vector<char> name(pattern.size() + 32);
+  std::snprintf(name.data(), name.size(), pattern.c_str(), static_cast<int>(step));
+  return name.data();
+}
 
 bool WritePng(vtkImageData* image, const std::string& path)
 {

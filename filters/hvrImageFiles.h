@@ -15,6 +15,9 @@ class vtkImageData;
 namespace hvr
 {
 
+/// A per-step file name: pattern with one printf integer field (as "hvr_%06d.png"), of step.
+HVRFILTERS_EXPORT std::string StepFileName(const std::string& pattern, long step);
+
 /// Writes the PNG; returns false (and leaves no file) when it cannot.
 HVRFILTERS_EXPORT bool WritePng(vtkImageData* image, const std::string& path);
 

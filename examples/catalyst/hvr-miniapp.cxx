@@ -31,6 +31,7 @@
 #endif
 
 #include "hvrCommandLine.h"
+#include "hvrImageFiles.h"
 
 #include <vtkCellArray.h>
 #include <vtkCellType.h>
@@ -370,12 +371,6 @@ private:
   std::set<std::pair<int, int>> Receives;
 };
 
-std::string StepName(const std::string& pattern, int step)
-{
-  std::vector<char> name(pattern.size() + 32);
-  std::snprintf(name.data(), name.size(), pattern.c_str(), step);
-  return name.data();
-}
 
 /// The mini-app called MPI_Init, so it calls MPI_Finalize (Catalyst's finalization leaves the
 /// controller believing MPI is not its to finalize).
@@ -503,7 +498,7 @@ int main(int argc, char** argv)
       vtkNew<vtkXMLPUnstructuredGridWriter> writer;
       writer->SetController(controller);
       writer->SetInputData(simulation.Piece);
-      writer->SetFileName((StepName(options.Dump, step) + ".pvtu").c_str());
+      writer->SetFileName((hvr::StepFileName(options.Dump, step) + ".pvtu").c_str());
       writer->SetNumberOfPieces(ranks);
       writer->SetStartPiece(rank);
       writer->SetEndPiece(rank);

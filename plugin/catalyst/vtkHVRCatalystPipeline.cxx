@@ -28,15 +28,6 @@ vtkHybridVolumeRenderer* vtkHVRCatalystPipeline::GetRenderer()
   return this->Renderer;
 }
 
-namespace
-{
-std::string StepFileName(const std::string& pattern, vtkIdType step)
-{
-  std::vector<char> name(pattern.size() + 32);
-  std::snprintf(name.data(), name.size(), pattern.c_str(), static_cast<int>(step));
-  return name.data();
-}
-}
 
 int vtkHVRCatalystPipeline::RequestDataDescription(vtkCPDataDescription* description)
 {
@@ -80,14 +71,14 @@ int vtkHVRCatalystPipeline::CoProcess(vtkCPDataDescription* description)
   for (vtkIdType r = 0; r < total->GetNumberOfTuples(); ++r)
     this->LastRenderSeconds = std::max(this->LastRenderSeconds, total->GetValue(r));
   const vtkIdType step = description->GetTimeStep();
-  if (!hvr::WritePng(image, StepFileName(this->ImagePattern, step)))
+  if (!hvr::WritePng(image, hvr::StepFileName(this->ImagePattern, step)))
   {
-    vtkErrorMacro(<< "cannot write '" << StepFileName(this->ImagePattern, step) << "'");
+    vtkErrorMacro(<< "cannot write '" << hvr::StepFileName(this->ImagePattern, step) << "'");
     return 0;
   }
-  if (!this->RawPattern.empty() && !hvr::WriteRawRgba(image, StepFileName(this->RawPattern, step)))
+  if (!this->RawPattern.empty() && !hvr::WriteRawRgba(image, hvr::StepFileName(this->RawPattern, step)))
   {
-    vtkErrorMacro(<< "cannot write '" << StepFileName(this->RawPattern, step) << "'");
+    vtkErrorMacro(<< "cannot write '" << hvr::StepFileName(this->RawPattern, step) << "'");
     return 0;
   }
   return 1;

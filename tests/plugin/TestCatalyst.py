@@ -87,11 +87,9 @@ def main():
         for ranks in (2, 1):
             case = dict(input=w("dump_%06d.pvtu" % step), array="temperature", mode="hybrid",
                         size=size, samples_per_ray=samples, tf="middle")
-            raw = w("outside_%06d_%d.raw" % (step, ranks))
-            hvrtest.run(hvrtest.mpiexec(args, ranks, [args.hvr_render]) +
-                        hvrtest.settings_options(case) +
-                        ["--output", raw[:-4] + ".png", "--output-raw", raw, "--quiet"], env)
-            hvrtest.assert_same_image(cxx, hvrtest.read_raw(raw, size),
+            outside, _ = hvrtest.cli_reference(args, case, "outside_%06d_%d" % (step, ranks),
+                                               ranks=ranks)
+            hvrtest.assert_same_image(cxx, outside,
                                       "step %d: Catalyst vs hvr-render on %d rank%s" % (
                                           step, ranks, "s" if ranks > 1 else ""))
         if previous is not None:

@@ -56,12 +56,9 @@ def main():
     for name in record["renders"]:
         case = dict(input=env["HVR_GUI_INPUT"], array="Temp", mode="hybrid", size=(120, 90),
                     samples_per_ray=250, tf=os.path.join(args.workdir, name + ".json"))
-        raw = os.path.join(args.workdir, name + "_cli.raw")
-        hvrtest.run([args.hvr_render] + hvrtest.settings_options(case) +
-                    ["--camera", camera, "--output", raw[:-4] + ".png", "--output-raw", raw,
-                     "--quiet"], env)
+        expected, _ = hvrtest.cli_reference(args, case, name + "_cli", ["--camera", camera])
         images[name] = hvrtest.read_raw(os.path.join(args.workdir, name + ".raw"), case["size"])
-        hvrtest.assert_same_image(images[name], hvrtest.read_raw(raw, case["size"]),
+        hvrtest.assert_same_image(images[name], expected,
                                   "paraview GUI, %s transfer function" % name)
     change = float(np.abs(images["first"] - images["edited"]).max())
     print("the opacity edit changed the image by up to %.3g" % change)

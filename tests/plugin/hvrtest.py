@@ -60,15 +60,22 @@ def mpiexec(args, ranks, command):
     return args.mpiexec + ["-n", str(ranks), "-x", "LD_PRELOAD", "-x", "HVR_PLUGIN"] + command
 
 
-def run(command, env, timeout=300, cwd=None):
-    """Runs command; on a non-zero exit or a timeout, fails with its output."""
-    print("+ " + " ".join(shlex.quote(c) for c in command), flush=True)
+def _execute(command, env, timeout, must_fail):
+    """Runs command with its output captured; a timeout fails the test either way."""
+    print(("+ (must fail) " if must_fail else "+ ") + " ".join(shlex.quote(c) for c in command),
+          flush=True)
     try:
-        done = subprocess.run(command, env=env, cwd=cwd, timeout=timeout,
-                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        return subprocess.run(command, env=env, timeout=timeout, stdout=subprocess.PIPE,
+                              stderr=subprocess.STDOUT, text=True)
     except subprocess.TimeoutExpired as e:
-        raise AssertionError("timed out after %d s: %s\n%s" % (timeout, command[0],
-                                                               e.stdout or ""))
+        raise AssertionError("%s after %d s: %s\n%s" % (
+            "hung instead of failing" if must_fail else "timed out", timeout, command[0],
+            e.stdout or ""))
+
+
+def run(command, env, timeout=300):
+    """Runs command; on a non-zero exit or a timeout, fails with its output."""
+    done = _execute(command, env, timeout, must_fail=False)
     if done.returncode != 0:
         raise AssertionError("exit %d: %s\n%s" % (done.returncode, " ".join(command),
                                                   done.stdout))
@@ -77,13 +84,7 @@ def run(command, env, timeout=300, cwd=None):
 
 def run_failing(command, env, timeout=300):
     """Runs command, which must fail (non-zero exit, no timeout); returns its output."""
-    print("+ (must fail) " + " ".join(shlex.quote(c) for c in command), flush=True)
-    try:
-        done = subprocess.run(command, env=env, timeout=timeout, stdout=subprocess.PIPE,
-                              stderr=subprocess.STDOUT, text=True)
-    except subprocess.TimeoutExpired as e:
-        raise AssertionError("hung for %d s instead of failing: %s\n%s" % (
-            timeout, command[0], e.stdout or ""))
+    done = _execute(command, env, timeout, must_fail=True)
     if done.returncode == 0:
         raise AssertionError("succeeded but must fail: %s\n%s" % (" ".join(command),
                                                                   done.stdout))
@@ -100,11 +101,13 @@ def settings_options(s):
     return options
 
 
-def cli_reference(args, settings, name):
-    """The command-line renderer's float image and timing table for settings, one process."""
+def cli_reference(args, settings, name, options=(), ranks=None):
+    """The command-line renderer's float image and timing table for settings (and any further
+    options), in one process, or under mpiexec on ranks ranks."""
     raw = os.path.join(args.workdir, name + ".raw")
     timings = os.path.join(args.workdir, name + ".json")
-    run([args.hvr_render] + settings_options(settings) +
+    command = [args.hvr_render] if ranks is None else mpiexec(args, ranks, [args.hvr_render])
+    run(command + settings_options(settings) + list(options) +
         ["--output", os.path.join(args.workdir, name + ".png"), "--output-raw", raw,
          "--timings", timings, "--quiet"], environment(args))
     return read_raw(raw, settings["size"]), read_timings(timings)

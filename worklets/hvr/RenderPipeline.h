@@ -40,6 +40,14 @@ inline double AutomaticSmallCellThreshold(int width, int height)
   return threshold > 1.0 ? threshold : 1.0;
 }
 
+/// The threshold to use for a requested one: requested itself (at least 1) when positive, the
+/// automatic one when 0.
+inline double ChooseSmallCellThreshold(double requested, int width, int height)
+{
+  return requested > 0 ? (requested > 1.0 ? requested : 1.0)
+                       : AutomaticSmallCellThreshold(width, height);
+}
+
 /// Object order: infinity; image order: 1; hybrid: the given threshold.
 double EffectiveThreshold(RenderMode mode, double threshold);
 

@@ -130,10 +130,9 @@ std::vector<PartialComposite> SampleCellsInWindow(const device::Invoker& invoker
     TileSampleBuffer& buffer = buffers.Local();
     const TileTimes times = SampleTile(mesh, cellOfPair.data() + tileStart[t],
       tileStart[t + 1] - tileStart[t], footprints, lattice, table, tile, buffer, tilePartials[t]);
-    const std::uint64_t samples = times.Samples;
+    tileSamples[t] = times.Samples;
     tileSamplingTime[t] = times.Sampling;
     tilePartialTime[t] = times.Partials;
-    tileSamples[t] = samples;
     const std::size_t finished = ++done;
     if (progress && (finished % 64 == 0 || finished == tiles))
     {
