@@ -112,18 +112,34 @@ std::vector<ModelledRank> ModelRanks(const std::vector<RankFigures>& figures,
       out[r].Phases[F::ExchangeSeconds] += seconds;
     }
   }
-  // The gather: every tile to rank 0.
-  double intoNode0 = 0, withinNode0 = 0;
-  for (int r = 1; r < n; ++r)
+  // The gather, up GatherTreeSpan's binomial tree: in step k each rank whose lowest set bit is k
+  // sends what it holds to rank r - k once both have everything of the earlier steps; the bytes
+  // leaving and entering a node in one step share its interface.
+  std::vector<double> ready(n, 0.0), held(tileBytes.begin(), tileBytes.begin() + n);
+  for (int k = 1; k < n; k <<= 1)
   {
-    const bool local = node(r) == node(0);
-    (local ? withinNode0 : intoNode0) += tileBytes[r];
-    out[r].GatherNetwork = model.Latency +
-      tileBytes[r] / (local ? model.SharedMemoryBandwidth : model.LinkBandwidth);
+    std::vector<double> nodeOut(nodes, 0), nodeIn(nodes, 0);
+    for (int s = k; s < n; s += 2 * k)
+      if (node(s) != node(s - k))
+      {
+        nodeOut[node(s)] += held[s];
+        nodeIn[node(s - k)] += held[s];
+      }
+    for (int s = k; s < n; s += 2 * k)
+    {
+      const int d = s - k;
+      const double transfer = model.Latency +
+        (node(s) == node(d) ? held[s] / model.SharedMemoryBandwidth
+                            : std::max({ held[s] / model.LinkBandwidth,
+                                nodeOut[node(s)] / model.InjectionBandwidth,
+                                nodeIn[node(d)] / model.InjectionBandwidth }));
+      ready[d] = std::max(ready[d], ready[s]) + transfer;
+      out[s].GatherNetwork = ready[s] + transfer;
+      held[d] += held[s];
+    }
   }
   if (n > 0)
-    out[0].GatherNetwork = model.Latency * double(n - 1) +
-      std::max(intoNode0 / model.InjectionBandwidth, withinNode0 / model.SharedMemoryBandwidth);
+    out[0].GatherNetwork = ready[0];
   for (int r = 0; r < n; ++r)
   {
     out[r].Phases[F::GatherSeconds] += out[r].GatherNetwork;

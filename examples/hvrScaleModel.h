@@ -14,8 +14,11 @@
 //     the longest of its own bytes sent and received between nodes at LinkBandwidth, and its
 //     node's bytes injected or ejected (every rank of the node shares one network interface) at
 //     InjectionBandwidth; and its bytes to and from ranks of its own node at SharedMemoryBandwidth.
-// The gather: each rank sends its tile to rank 0 (Latency + bytes / LinkBandwidth); rank 0 takes
-// Latency a tile and all tiles through its node's interface (or its memory for its own node).
+// The gather follows the binomial tree of the real one (Ranks.h, GatherTreeSpan): in each step a
+// sender passes everything it holds to its parent, Latency plus its bytes at LinkBandwidth (at
+// SharedMemoryBandwidth within a node), and no faster than the step's bytes through the two
+// nodes' interfaces at InjectionBandwidth; a message leaves when both ends are done with the
+// earlier steps. A sender's gather time is when its message arrives; rank 0's, its last arrival.
 // Ranks are placed on nodes in order, RanksPerNode a node.
 //
 // What it leaves out: the topology (every pair of nodes is one hop, no link is shared but the

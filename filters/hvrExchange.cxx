@@ -127,38 +127,36 @@ std::vector<float> DirectSend::GatherTiles(
 {
   const int size = this->Ranks, rank = this->LocalRank;
   // Point to point rather than MPI_Gatherv, whose int counts and displacements overflow above
-  // about 536 M pixels.
+  // about 536 M pixels; up the binomial tree of GatherTreeSpan rather than straight to rank 0.
   MPI_Comm comm = Comm(this->Communicator);
-  std::vector<MPI_Request> requests;
-  std::vector<float> gathered;
+  std::vector<std::uint64_t> offsets(size + 1, 0);
+  for (int r = 0; r < size; ++r)
+    offsets[r + 1] = offsets[r] + lengths[r];
+  const int span = GatherTreeSpan(rank, size);
+  std::vector<float> held;
   AgreeOnAllocation(*this, [&] {
     if (tiles[0].size() != lengths[rank])
       throw Error("this rank's tile has " + std::to_string(tiles[0].size()) + " values where " +
         std::to_string(lengths[rank]) + " were expected");
-    if (rank == 0)
-    {
-      std::uint64_t total = 0;
-      for (std::uint64_t length : lengths)
-        total += length;
-      gathered.resize(total);
-    }
+    held.resize(offsets[rank + span] - offsets[rank]);
   });
-  if (rank == 0)
+  std::copy(tiles[0].begin(), tiles[0].end(), held.begin());
+  for (int k = 1; k < size; k <<= 1)
   {
-    std::uint64_t offset = lengths[0];
-    std::copy(tiles[0].begin(), tiles[0].end(), gathered.begin());
-    for (int r = 1; r < size; ++r)
-    {
-      Post(false, reinterpret_cast<unsigned char*>(gathered.data() + offset), lengths[r],
-        MPI_FLOAT, sizeof(float), r, comm, requests);
-      offset += lengths[r];
-    }
+    std::vector<MPI_Request> requests;
+    const bool sends = (rank & k) != 0;
+    if (!sends && rank + k >= size)
+      continue;
+    const int peer = sends ? rank - k : rank + k;
+    const std::uint64_t from = sends ? offsets[rank] : offsets[peer];
+    const std::uint64_t to = sends ? offsets[rank + span] : offsets[peer + GatherTreeSpan(peer, size)];
+    Post(sends, reinterpret_cast<unsigned char*>(held.data() + (from - offsets[rank])), to - from,
+      MPI_FLOAT, sizeof(float), peer, comm, requests);
+    Check(MPI_Waitall(int(requests.size()), requests.data(), MPI_STATUSES_IGNORE), "MPI_Waitall");
+    if (sends)
+      return std::vector<float>();
   }
-  else
-    Post(true, reinterpret_cast<unsigned char*>(const_cast<float*>(tiles[0].data())),
-      lengths[rank], MPI_FLOAT, sizeof(float), 0, comm, requests);
-  Check(MPI_Waitall(int(requests.size()), requests.data(), MPI_STATUSES_IGNORE), "MPI_Waitall");
-  return gathered;
+  return held;
 }
 
 void DirectSend::AllReduce(std::vector<double>& values, std::size_t n, Reduction reduction)

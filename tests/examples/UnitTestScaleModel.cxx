@@ -44,9 +44,10 @@ TEST(ScaleModel, SyntheticMessagesGiveTheHandWorkedTimes)
   const double round0[4] = { counts + 2 + 4 + 0.5, counts + 1 + 4 + 0.5, counts + 1 + 4,
     counts + 1 + 4 };
   const double round1[4] = { counts + 8, counts + 1 + 8, counts + 8, counts + 1 + 8 };
-  // The gather: rank 1 shares rank 0's node; rank 0 takes 3 latencies and the 700 bytes from
-  // node 1 through its interface (1.4 s), more than the 200 bytes from its own node (0.1 s).
-  const double gather[4] = { 3 + 1.4, 1 + 200.0 / 2000, 1 + 300.0 / 1000, 1 + 400.0 / 1000 };
+  // The gather's tree. Step 1, within each node: rank 1's 200 bytes to rank 0 (1 + 0.1 s),
+  // rank 3's 400 to rank 2 (1 + 0.2 s). Step 2: rank 2, ready at 1.2 s, sends the 700 bytes it
+  // holds to rank 0 through both nodes' interfaces: 1 + 700 / 500 = 2.4 s, arriving at 3.6 s.
+  const double gather[4] = { 1.2 + 2.4, 1 + 200.0 / 2000, 1.2 + 2.4, 1 + 400.0 / 2000 };
   for (int r = 0; r < 4; ++r)
   {
     SCOPED_TRACE(r);
@@ -56,6 +57,25 @@ TEST(ScaleModel, SyntheticMessagesGiveTheHandWorkedTimes)
     EXPECT_NEAR(m[r].Phases[F::AssessSeconds], 1.0, 1e-12);
     EXPECT_NEAR(m[r].Phases[F::TotalSeconds], 1.0 + 0.3 + round0[r] + round1[r] + gather[r], 1e-12);
   }
+}
+
+TEST(ScaleModel, TheGatherTreeTakesLog2NLatenciesAndTheImageOnce)
+{
+  // 2^13 ranks, one a node, equal tiles of B bytes: rank 0 receives 1, 2, 4, ... 4096 tiles in
+  // 13 steps, each sender ready when rank 0 is, so it is done after 13 L + (N - 1) B / bandwidth.
+  NetworkModel model;
+  model.Latency = 2e-6;
+  model.LinkBandwidth = model.InjectionBandwidth = 1e9;
+  model.RanksPerNode = 1;
+  const int n = 8192;
+  const double tile = 512.0 * 512.0 * 16.0 / n;
+  const std::vector<ModelledRank> m =
+    ModelRanks(std::vector<F>(n), {}, std::vector<double>(n, tile), model);
+  EXPECT_NEAR(m[0].GatherNetwork, 13 * 2e-6 + (n - 1) * tile / 1e9, 1e-12);
+  // Rank 4096 sends the upper half in the last step, after gathering it in 12.
+  EXPECT_NEAR(m[4096].GatherNetwork, m[0].GatherNetwork, 1e-12);
+  // Rank 1 sends its own tile in the first step and is done.
+  EXPECT_NEAR(m[1].GatherNetwork, 2e-6 + tile / 1e9, 1e-15);
 }
 
 TEST(ScaleModel, OneRankSendsNothingAndPaysNoNetwork)

@@ -2,8 +2,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 
-// Collecting the final image (paper 3.4.3): every rank sends its composited tile to rank 0,
-// which places each tile at its rank's rectangle of the image.
+// Collecting the final image (paper 3.4.3): the composited tiles reach rank 0 (up a binomial
+// tree, Ranks.h's GatherTreeSpan), which places each tile at its rank's rectangle of the image.
 
 #include "Image.h"
 #include "ImageTiling.h"

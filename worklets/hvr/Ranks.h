@@ -61,7 +61,8 @@ public:
     std::size_t itemBytes, std::vector<ExchangeCounters>& counters) = 0;
 
   /// Gathers on rank 0 the tiles of every rank (tiles[local], 4 floats a pixel), concatenated in
-  /// rank order; lengths[r] is rank r's tile length in floats. Empty on other processes.
+  /// rank order; lengths[r] is rank r's tile length in floats. Empty on other processes. The
+  /// tiles travel up the binomial tree of GatherTreeSpan.
   virtual std::vector<float> GatherTiles(
     const std::vector<std::vector<float>>& tiles, const std::vector<std::uint64_t>& lengths) = 0;
 
@@ -104,6 +105,19 @@ inline std::string FailedRanksPrefix(const std::vector<int>& failed)
   if (ranks.size() > shown)
     list += " and " + std::to_string(ranks.size() - shown) + " more";
   return "ranks " + list + " failed; rank " + std::to_string(ranks[0]) + ": ";
+}
+
+/// The tile gather's binomial tree. Sending every tile straight to rank 0 (paper 3.4.3) puts
+/// N - 1 messages into one rank, whose latencies alone outweigh a small image's bytes at
+/// thousands of ranks; the tree takes ceil(log2 N) steps and moves the same bytes into rank 0.
+/// In step k = 1, 2, 4, ... each rank r whose lowest set bit is k sends everything it holds to
+/// rank r - k and is done, and each rank r with r % 2k == 0 receives from r + k, if that exists.
+/// Rank r so collects the tiles of ranks [r, r + GatherTreeSpan(r, size)), contiguous in the
+/// rank-order concatenation; a rank in the tree's upper steps holds up to half the image on its
+/// way to rank 0, which holds all of it.
+inline int GatherTreeSpan(int rank, int size)
+{
+  return rank == 0 ? size : std::min(rank & -rank, size - rank);
 }
 
 /// Exchange of typed items: packed[local] holds counts[local][r] items for rank r, in rank order.
