@@ -8,7 +8,7 @@ RANKS ?= 2
 MPIEXEC = mpiexec --oversubscribe $(if $(filter 0,$(shell id -u)),--allow-run-as-root,)
 
 .PHONY: all deps configure build demo test bench-core bench-mpi bench-threshold \
-  bench-scale bench-accuracy bench-insitu study test-sanitize clean
+  bench-scale bench-accuracy bench-insitu bench-peers bench-slopes study test-sanitize clean
 
 all: build
 
@@ -61,6 +61,21 @@ bench-scale: build
 
 bench-accuracy: build
 	/usr/bin/python3 scripts/bench-accuracy.py --build $(BUILD) --output bench-accuracy.json
+
+# The strongly graded mesh of make bench-peers, generated with gmsh (about 30 s).
+DATA ?= .cache/data
+$(DATA)/graded-cylinder.vtu: scripts/graded-mesh.py | deps
+	/usr/bin/python3 scripts/graded-mesh.py --quiet --output $@
+
+# HVR beside ParaView's own volume mappers (about 15 minutes here; pvbatch under Xvfb).
+bench-peers: build $(DATA)/graded-cylinder.vtu
+	/usr/bin/python3 scripts/bench-peers.py --build $(BUILD) --graded $(DATA)/graded-cylinder.vtu \
+	  --output bench-peers.json --markdown bench-peers.md --images docs/images
+
+# How the time grows with tetrahedra, pixels and samples per ray (a 62 M-tetrahedron render
+# needs about 7 GB).
+bench-slopes: build
+	/usr/bin/python3 scripts/bench-slopes.py --build $(BUILD) --output bench-slopes.json
 
 bench-insitu: build
 	/usr/bin/python3 scripts/bench-insitu.py --build $(BUILD) --output bench-insitu.json

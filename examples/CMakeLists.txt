@@ -43,6 +43,15 @@ target_compile_definitions(hvr-reference PRIVATE HVR_DATA_DIR="${HVR_DATA_DIR}")
 vtk_module_autoinit(TARGETS hvr-reference MODULES VTK::IOImage VTK::IOXML VTK::IOExodus
   VTK::IOLegacy)
 
+# hvr-tetrahedra: the tetrahedra hvr-render renders, as a .vtu for other renderers (make
+# bench-peers gives ParaView's volume mappers the same cells).
+add_executable(hvr-tetrahedra hvr-tetrahedra.cxx)
+target_link_libraries(hvr-tetrahedra PRIVATE hvrXMLReparseFix hvrInput VTK::IOXML)
+target_link_options(hvr-tetrahedra PRIVATE "LINKER:--no-as-needed")
+target_compile_definitions(hvr-tetrahedra PRIVATE HVR_DATA_DIR="${HVR_DATA_DIR}")
+vtk_module_autoinit(TARGETS hvr-tetrahedra MODULES VTK::IOImage VTK::IOXML VTK::IOExodus
+  VTK::IOLegacy)
+
 add_executable(hvr-bench-core hvr-bench-core.cxx)
 target_link_libraries(hvr-bench-core PRIVATE hvrInput)
 target_compile_definitions(hvr-bench-core PRIVATE HVR_DATA_DIR="${HVR_DATA_DIR}")

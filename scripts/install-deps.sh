@@ -23,6 +23,9 @@ packages=(
   python3-matplotlib
   # scripts/gui-screenshots.py dumps the Xvfb screen with xwd for the user guide's pictures
   x11-apps
+  # make bench-peers generates its strongly graded mesh (a boundary layer around a cylinder,
+  # cell volumes over more than 6 decades) with gmsh, driven from Python (scripts/graded-mesh.py)
+  gmsh python3-gmsh
 )
 
 # One dpkg-query call for all packages; unknown names are simply absent

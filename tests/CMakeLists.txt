@@ -67,6 +67,18 @@ add_test(NAME Study.QuickModeTablesHoldTheValuesItMeasured
     --script ${PROJECT_SOURCE_DIR}/scripts/study.py --workdir ${CMAKE_CURRENT_BINARY_DIR}/Study)
 set_tests_properties(Study.QuickModeTablesHoldTheValuesItMeasured PROPERTIES TIMEOUT 600)
 
+# What make bench-peers gives every renderer: the graded mesh, and hvr-tetrahedra's grids.
+add_test(NAME BenchPeers.GradedMeshSpansSixDecadesAndTilesItsDomain
+  COMMAND ${HVR_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/TestBenchPeersInputs.py
+    --check graded-mesh --script ${PROJECT_SOURCE_DIR}/scripts/graded-mesh.py
+    --workdir ${CMAKE_CURRENT_BINARY_DIR}/BenchPeers)
+add_test(NAME BenchPeers.TetrahedraFileRendersAsItsInput
+  COMMAND ${HVR_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/TestBenchPeersInputs.py
+    --check tetrahedra --build ${CMAKE_BINARY_DIR} --data-dir ${HVR_DATA_DIR}
+    --workdir ${CMAKE_CURRENT_BINARY_DIR}/BenchPeers)
+set_tests_properties(BenchPeers.GradedMeshSpansSixDecadesAndTilesItsDomain
+  BenchPeers.TetrahedraFileRendersAsItsInput PROPERTIES TIMEOUT 300)
+
 add_executable(UnitTestPluginXml plugin/UnitTestPluginXml.cxx)
 target_link_libraries(UnitTestPluginXml PRIVATE HVR::Filters VTK::IOXMLParser GTest::gtest_main)
 target_compile_definitions(UnitTestPluginXml PRIVATE
