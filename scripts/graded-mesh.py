@@ -99,7 +99,10 @@ def mesh_section(args):
     element_tags, nodes = gmsh.model.mesh.getElementsByType(4)  # 4: the 4-node tetrahedron
     tets = index[np.asarray(nodes, dtype=np.int64).reshape(-1, 4)]
     gmsh.finalize()
-    return points, tets
+    # Only the points of the tetrahedra: gmsh's node list also holds the geometry's own points
+    # (the circle's centre) and the lower-dimensional meshes' nodes.
+    used, compact = np.unique(tets, return_inverse=True)
+    return points[used], compact.reshape(-1, 4)
 
 
 def speed(points, height):
