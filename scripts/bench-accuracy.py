@@ -280,11 +280,7 @@ def main():
     p.add_argument("--markdown", action="store_true", help="also print the table as markdown")
     args = p.parse_args()
     if not args.data_dir:
-        args.data_dir = os.path.join(root, ".cache", "data")
-        with open(os.path.join(args.build, "CMakeCache.txt")) as f:
-            for line in f:
-                if line.startswith("HVR_DATA_DIR:"):
-                    args.data_dir = line.split("=", 1)[1].strip()
+        args.data_dir = hvraccuracy.build_data_dir(args.build)
     args.render = os.path.join(args.build, "bin", "hvr-render")
     args.reference = os.path.join(args.build, "bin", "hvr-reference")
     os.makedirs(args.images, exist_ok=True)

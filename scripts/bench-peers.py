@@ -241,6 +241,17 @@ def measure(args, work):
 
         raw, timing = measure_hvr(args, options, work, name)
         score("HVR", raw, timing)
+        sweep = []
+        for samples in args.hvr_samples:
+            raw, timing = measure_hvr(args, options + ["--samples-per-ray", str(samples)],
+                                      work, name)
+            timing.update(hvraccuracy.errors(
+                quantized(hvraccuracy.read_rgba(raw, args.width, args.height)), exact))
+            timing["samples_per_ray"] = samples
+            sweep.append(timing)
+            print("   HVR at %5d samples per ray: %7.3f s   RMSE %6.3f" % (
+                samples, timing["seconds"], timing["rmse"]), flush=True)
+        entry["hvr_samples_sweep"] = sweep
         for mapper in args.mappers:
             if mapper == "Z sweep" and figures["cells"] > args.zsweep_limit:
                 entry["renderers"][mapper] = {
@@ -259,6 +270,21 @@ def measure(args, work):
         for label, timing in entry["renderers"].items():
             if "seconds" in timing:
                 timing["hvr_speedup"] = timing["seconds"] / hvr
+        # HVR at the same or lower error: the fastest of its sample counts whose error stays
+        # below the most accurate ParaView mapper's.
+        best = min(t["rmse"] for label, t in entry["renderers"].items()
+                   if label != "HVR" and "rmse" in t)
+        below = [t for t in sweep + [entry["renderers"]["HVR"]] if t["rmse"] < best]
+        if below:
+            matched = dict(min(below, key=lambda t: t["seconds"]))
+            matched.setdefault("samples_per_ray", 1000)
+            matched["below_rmse"] = best
+            entry["hvr_matched"] = matched
+            for label, timing in entry["renderers"].items():
+                if "seconds" in timing and label != "HVR":
+                    timing["matched_speedup"] = timing["seconds"] / matched["seconds"]
+            print("   HVR below the best mapper's RMSE %.2f: %d samples per ray, %.3f s"
+                  % (best, matched["samples_per_ray"], matched["seconds"]), flush=True)
         results[name] = entry
         draw_strip(args, name, entry, images)
     return results
@@ -271,11 +297,9 @@ def draw_strip(args, name, entry, images):
     import matplotlib.pyplot as plt
     import numpy as np
 
-    labels = ["HVR"] + [m for m in args.mappers if m in images]
-    skipped = [m for m in args.mappers if m not in images]
-    fig, axes = plt.subplots(1, len(labels) + len(skipped),
-                             figsize=(2.6 * (len(labels) + len(skipped)), 3.0))
-    for ax, label in zip(axes, labels + skipped):
+    labels = ["HVR"] + list(args.mappers)
+    fig, axes = plt.subplots(1, len(labels), figsize=(2.6 * len(labels), 3.0))
+    for ax, label in zip(axes, labels):
         ax.set_xticks([])
         ax.set_yticks([])
         if label not in images:
@@ -288,7 +312,7 @@ def draw_strip(args, name, entry, images):
                      fontsize=8)
     fig.suptitle("%s, %.2f M tetrahedra, %dx%d" % (entry["label"], entry["tetrahedra"] / 1e6,
                                                  args.width, args.height), fontsize=9)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 1, 0.9))
     path = os.path.join(args.images, "peers-%s.png" % name)
     fig.savefig(path, dpi=100, facecolor="white")
     plt.close(fig)
@@ -296,32 +320,41 @@ def draw_strip(args, name, entry, images):
 
 
 def table(results, mappers, markdown):
-    columns = ["HVR"] + list(mappers)
-    lines = []
-    if markdown:
-        lines.append("| scene | tetrahedra | " + " | ".join(columns) + " |")
-        lines.append("|---|---|" + "---|" * len(columns))
-    else:
-        lines.append("%-8s %10s " % ("scene", "tets") + " ".join("%24s" % c for c in columns))
+    """One row a scene: each renderer's time and RMSE; HVR at 1000 samples per ray and at the
+    fewest samples whose RMSE is below every mapper's; each mapper's time over HVR's."""
+    columns = ["HVR", "HVR, below the mappers' error"] + list(mappers)
+    rows = []
     for name, entry in results.items():
         cells = []
+        matched = entry.get("hvr_matched")
         for c in columns:
-            r = entry["renderers"].get(c)
+            r = matched if c.startswith("HVR,") else entry["renderers"].get(c)
             if r is None:
                 cells.append("-")
             elif "skipped" in r:
                 cells.append("skipped (%s)" % r["skipped"])
-            elif c == "HVR":
-                cells.append("%.2f s, RMSE %.2f" % (r["seconds"], r["rmse"]))
+            elif c.startswith("HVR"):
+                cells.append("%.2f s, RMSE %.2f%s" % (
+                    r["seconds"], r["rmse"],
+                    " (%d samples per ray)" % r["samples_per_ray"] if c != "HVR" else ""))
             else:
-                cells.append("%.2f s (%.1f×), RMSE %.2f" % (r["seconds"], r["hvr_speedup"],
-                                                            r["rmse"]))
-        if markdown:
+                cells.append("%.2f s (%.1f×%s), RMSE %.2f" % (
+                    r["seconds"], r["hvr_speedup"],
+                    ", %.1f×" % r["matched_speedup"] if "matched_speedup" in r else "",
+                    r["rmse"]))
+        rows.append((name, entry, cells))
+    lines = []
+    if markdown:
+        lines.append("| scene | tetrahedra | " + " | ".join(columns) + " |")
+        lines.append("|---|---|" + "---|" * len(columns))
+        for name, entry, cells in rows:
             lines.append("| %s | %.2f M | %s |" % (entry["label"], entry["tetrahedra"] / 1e6,
                                                    " | ".join(cells)))
-        else:
-            lines.append("%-8s %10d " % (name, entry["tetrahedra"]) +
-                         " ".join("%24s" % c for c in cells))
+    else:
+        for name, entry, cells in rows:
+            lines.append("%s, %d tetrahedra" % (entry["label"], entry["tetrahedra"]))
+            for c, cell in zip(columns, cells):
+                lines.append("   %-32s %s" % (c, cell))
     return "\n".join(lines)
 
 
@@ -340,6 +373,8 @@ def main():
     p.add_argument("--mappers", nargs="*", default=MAPPERS)
     p.add_argument("--zsweep-limit", type=int, default=150000,
                    help="Z sweep is skipped above this many tetrahedra")
+    p.add_argument("--hvr-samples", type=int, nargs="*", default=[500, 250, 100],
+                   help="HVR's other samples per ray, for its time at a given error")
     p.add_argument("--reference-pixels", type=int, default=32768,
                    help="pixels hvr-reference integrates, at random (the errors are over them)")
     p.add_argument("--timeout", type=int, default=600, help="seconds a pvbatch run may take")
@@ -360,11 +395,7 @@ def main():
                         os.path.abspath(__file__)] + sys.argv[1:])
     args.width, args.height = (int(v) for v in args.size.split("x"))
     if not args.data_dir:
-        args.data_dir = os.path.join(root, ".cache", "data")
-        with open(os.path.join(args.build, "CMakeCache.txt")) as f:
-            for line in f:
-                if line.startswith("HVR_DATA_DIR:"):
-                    args.data_dir = line.split("=", 1)[1].strip()
+        args.data_dir = hvraccuracy.build_data_dir(args.build)
     if not args.graded:
         args.graded = os.path.join(args.data_dir, "graded-cylinder.vtu")
     bin_dir = os.path.join(args.build, "bin")

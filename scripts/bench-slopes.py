@@ -12,7 +12,7 @@ threads):
 - samples per ray: 100, 300, 1000, 3000, 10000.
 
 The time of a point is the median of --repeat runs' TotalSeconds (the frame, without reading
-or refining the input; --repeat 1 for the 62 M point, which takes minutes). The slope is the
+or refining the input); a point whose first run takes more than --long-seconds is run once. The slope is the
 least-squares fit of log(time) against log(work): 1 is linear, 0 is a cost that does not grow.
 Peak resident memory comes from the timings; --max-refine bounds the largest mesh (62 M
 tetrahedra need about 7 GB).
@@ -36,6 +36,8 @@ def run_point(args, extra, repeat, work):
     timings = os.path.join(work, "timings.json")
     seconds, walls = [], []
     for _ in range(repeat):
+        if seconds and seconds[0] > args.long_seconds:
+            break  # one run of a long point is enough: its spread is small beside its time
         command = [args.render, "--quiet", "--output", os.path.join(work, "image.png"),
                    "--timings", timings] + BASE + extra
         start = time.monotonic()
@@ -73,6 +75,8 @@ def main():
     p.add_argument("--build", default=os.path.join(root, "build"))
     p.add_argument("--repeat", type=int, default=3)
     p.add_argument("--max-refine", type=int, default=2)
+    p.add_argument("--long-seconds", type=float, default=20.0,
+                   help="a point whose first run takes longer is not repeated")
     p.add_argument("--output", default="bench-slopes.json")
     args = p.parse_args()
     args.render = os.path.join(args.build, "bin", "hvr-render")
@@ -88,8 +92,7 @@ def main():
         for name, points in series.items():
             rows = []
             for extra, work_measure in points:
-                repeat = 1 if extra[:2] == ["--refine", "2"] else args.repeat
-                row = run_point(args, extra, repeat, work)
+                row = run_point(args, extra, args.repeat, work)
                 row["options"] = extra
                 row["work"] = work_measure if work_measure is not None else row["cells"]
                 rows.append(row)

@@ -9,6 +9,7 @@ units: a difference of 1 is one step of 1/255. PSNR is 20 log10(255 / RMSE). Pix
 did not integrate (NaN, from hvr-reference --pixels) are left out."""
 
 import math
+import os
 
 import numpy as np
 
@@ -41,3 +42,15 @@ def errors(image, reference):
         "psnr": 20.0 * math.log10(255.0 / rmse) if rmse > 0 else float("inf"),
         "visible_pixels": count,
     }
+
+
+def build_data_dir(build):
+    """The data folder a build was configured with (HVR_DATA_DIR in its CMakeCache.txt), where
+    the benchmarks find the data sets; the source tree's .cache/data when it does not say."""
+    found = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), ".cache",
+                         "data")
+    with open(os.path.join(build, "CMakeCache.txt")) as f:
+        for line in f:
+            if line.startswith("HVR_DATA_DIR:"):
+                found = line.split("=", 1)[1].strip()
+    return found
