@@ -30,8 +30,9 @@ Times: for ParaView the median of --repeat renders after the first (the first, w
 the mapper keeps, is reported on its own); for HVR the median of --repeat runs' TotalSeconds (the
 frame, without reading the file). Errors: RMSE and max against hvr-reference
 (scripts/hvraccuracy.py, 8-bit units over the pixels the exact image shows), of the 8-bit image
-every renderer shows, over --reference-pixels pixels drawn at random (the same for all). Z sweep is skipped above --zsweep-limit tetrahedra: it takes tens of
-seconds a render there.
+every renderer shows, over --reference-pixels pixels drawn at random (the same for all). HVR
+also renders at --hvr-samples samples per ray, for its time at the mappers' error. Z sweep is
+skipped above --zsweep-limit tetrahedra: it takes 12 to 18 s a render on 0.1 M tetrahedra.
 
 Writes the table to stdout and to --markdown, the figures to bench-peers.json and one strip of
 images per data set to --images (peers-<scene>.png)."""
