@@ -61,6 +61,15 @@ order ray casting. With no --input it renders the built-in MRI head as tetrahedr
   --integration I       sampled | exact (default sampled). exact integrates the light through
                         every tetrahedron a ray crosses exactly: no sampling error, whatever
                         --samples-per-ray says (docs/accuracy.md compares error and time)
+  --error E             ask for an accuracy instead of a sample count: the root-mean-square
+                        error of the image's colours over the visible pixels, as a fraction of
+                        full intensity, for example 1/255 (one 8-bit step) or 0.004. Each frame
+                        first renders a few small, cheap pilot images to estimate how the
+                        error falls with the samples per ray, then takes the fewest samples
+                        that meet E (or integrates exactly, where that is estimated faster or E
+                        is below 0.02/255); --samples-per-ray is then not used. The pilots add
+                        to the time; --timings gives the estimate, the samples chosen and the
+                        pilots' time (docs/accuracy.md)
   --size WxH            image size (default 512x512)
   --camera C            zoom-out | mid-zoom | zoom-in | inside (default mid-zoom), or
                         px,py,pz,fx,fy,fz,ux,uy,uz[,angle]
@@ -122,6 +131,26 @@ bool WriteTimings(vtkFieldData* fields, const hvr::RenderOptions& o)
       std::printf("\n");
     }
   }
+  // The frame's accuracy figures, null without an error target: as fractions of full intensity.
+  const bool target = array("ErrorTarget")->GetValue(0) > 0;
+  auto accuracy = [&](const char* name, bool needsTarget) {
+    const double v = array(name)->GetValue(0);
+    if ((needsTarget && !target) || !std::isfinite(v))
+      return std::string("null");
+    char text[64];
+    std::snprintf(text, sizeof text, "%.6g", v);
+    return std::string(text);
+  };
+  if (!o.Quiet && target)
+    std::printf("error target %.4g: %s, estimated error %.4g (%.4g of 1/255), pilots %.0f in "
+                "%.3f s\n",
+      array("ErrorTarget")->GetValue(0),
+      array("IntegrationModeUsed")->GetValue(0) == 1
+        ? "exact integration"
+        : (std::to_string(int(array("SamplesPerRayUsed")->GetValue(0))) + " samples per ray")
+            .c_str(),
+      array("EstimatedError")->GetValue(0), 255 * array("EstimatedError")->GetValue(0),
+      array("ErrorEstimatePilots")->GetValue(0), array("ErrorEstimateSeconds")->GetValue(0));
   if (o.Timings.empty())
     return true;
   const std::string partial = o.Timings + ".part";
@@ -142,8 +171,14 @@ bool WriteTimings(vtkFieldData* fields, const hvr::RenderOptions& o)
         << "\",\n  \"decomposition\": \"" << o.Decomposition << "\",\n  \"threshold\": "
         << number(array(F::Names[F::SmallCellThreshold])->GetValue(0), false)
         << ",\n  \"size\": [" << o.Width << ", " << o.Height
-        << "],\n  \"samples_per_ray\": " << o.SamplesPerRay << ",\n  \"integration\": \""
-        << o.Integration << "\",\n  \"camera\": \"" << o.Camera
+        << "],\n  \"samples_per_ray\": "
+        << number(array("SamplesPerRayUsed")->GetValue(0), false) << ",\n  \"integration\": \""
+        << (array("IntegrationModeUsed")->GetValue(0) == 1 ? "exact" : "sampled")
+        << "\",\n  \"error_target\": " << accuracy("ErrorTarget", true)
+        << ",\n  \"estimated_error\": " << accuracy("EstimatedError", false)
+        << ",\n  \"error_estimate_seconds\": " << accuracy("ErrorEstimateSeconds", true)
+        << ",\n  \"error_estimate_pilots\": " << accuracy("ErrorEstimatePilots", true)
+        << ",\n  \"camera\": \"" << o.Camera
         << "\",\n  \"per_rank\": {\n";
     for (int m = 0; m < F::Count; ++m)
       out << "    \"" << F::Names[m] << "\": " << list(F::Names[m], m < F::PhaseCount)

@@ -6,6 +6,7 @@
 // and WxH sizes,
 // each failing with a message that names the option and the text.
 
+#include <cmath>
 #include <cstdlib>
 #include <sstream>
 #include <stdexcept>
@@ -51,6 +52,27 @@ inline std::vector<double> Numbers(const std::string& text, const std::string& o
     values.push_back(v);
   }
   return values;
+}
+
+/// A number or a fraction of two, such as 0.004 or 1/255.
+inline double Fraction(const std::string& text, const std::string& option)
+{
+  const auto slash = text.find('/');
+  auto number = [&](const std::string& part) {
+    char* end = nullptr;
+    const double v = std::strtod(part.c_str(), &end);
+    if (part.empty() || *end != '\0' || !std::isfinite(v))
+      throw std::runtime_error(
+        option + " takes a number or a fraction, for example 0.004 or 1/255, not '" + text + "'");
+    return v;
+  };
+  if (slash == std::string::npos)
+    return number(text);
+  const double denominator = number(text.substr(slash + 1));
+  if (denominator == 0)
+    throw std::runtime_error(option + " takes a fraction with a non-zero denominator, not '" +
+      text + "'");
+  return number(text.substr(0, slash)) / denominator;
 }
 
 /// WxH, both at least 1.

@@ -55,6 +55,8 @@ RenderOptions ParseRenderOptions(int argc, char* argv[], const ExtraOption& extr
       o.SamplesPerRay = commandline::Integer(value(), a);
     else if (a == "--integration")
       o.Integration = value();
+    else if (a == "--error")
+      o.ErrorTarget = commandline::Fraction(value(), a);
     else if (a == "--size")
       commandline::Size(value(), a, o.Width, o.Height);
     else if (a == "--camera")
@@ -111,6 +113,13 @@ void Configure(vtkHybridVolumeRenderer* filter, const RenderOptions& o)
   filter->SetSmallCellThreshold(o.Threshold);
   filter->SetSamplesPerRay(o.SamplesPerRay);
   filter->SetIntegrationMode(int(ParseIntegrationMode(o.Integration)));
+  if (!(o.ErrorTarget >= 0 && o.ErrorTarget < 1))
+    throw Error("--error takes the RMSE a frame may have in colour units, above 0 and below 1 "
+                "(for example 1/255, one 8-bit step), not " + std::to_string(o.ErrorTarget));
+  if (o.ErrorTarget > 0 && ParseIntegrationMode(o.Integration) == IntegrationMode::Exact)
+    throw Error("--error chooses the samples per ray of the sampled integration, and "
+                "--integration exact has no sampling error; give one of them");
+  filter->SetErrorTarget(o.ErrorTarget);
   filter->SetImageSize(o.Width, o.Height);
   if (o.Camera.find(',') != std::string::npos)
   {

@@ -22,6 +22,7 @@ struct RenderOptions
   int Stride = 5, SamplesPerRay = 1000, Width = 512, Height = 512, Threads = 0, VirtualRanks = 0;
   int Refine = 0; ///< times the input's tetrahedra are each cut into 8 (hvrRefine.h)
   double Threshold = 0, UnitDistance = 0; ///< Threshold 0: automatic
+  double ErrorTarget = 0; ///< RMSE in colour units (1/255: one 8-bit step); 0: SamplesPerRay
   double MemoryLimit = 0;                 ///< megabytes a rank may use; 0: the available memory
   double Background[4] = { 0, 0, 0, 1 };
   bool Quiet = false, Help = false;

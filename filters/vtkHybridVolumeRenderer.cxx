@@ -8,6 +8,7 @@
 
 #include "hvr/Decomposition.h"
 #include "hvr/Error.h"
+#include "hvr/ErrorEstimate.h"
 #include "hvr/ProcessMemory.h"
 #include "hvr/Render.h"
 #include "hvr/VirtualRanks.h"
@@ -32,6 +33,7 @@
 #include <vtkUnsignedCharArray.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -297,10 +299,10 @@ int vtkHybridVolumeRenderer::RequestData(
                     << " there (transparent with the opacity presets); choose another array");
   hvr::SampleLattice lattice;
   hvr::TransferFunctionTable table;
+  hvr::Camera camera;
   double cellMemory = 0;
   try
   {
-    hvr::Camera camera;
     if (this->CameraMode == CAMERA_EXPLICIT)
     {
       camera.Position = { this->CameraPosition[0], this->CameraPosition[1], this->CameraPosition[2] };
@@ -361,8 +363,9 @@ int vtkHybridVolumeRenderer::RequestData(
   if (failedOnAnyRank(error))
     return 0;
 
-  // Rays end at the nearest opaque depth of any rank.
-  std::vector<int> lastSamples;
+  // Rays end at the nearest opaque depth of any rank: the depths are reduced once, and each
+  // lattice (the frame's, and the pilots' of an error target) takes its last samples from them.
+  std::vector<double> endDepths;
   if (this->RayEndDepths)
   {
     const std::size_t pixels = lattice.PixelCount();
@@ -372,15 +375,21 @@ int vtkHybridVolumeRenderer::RequestData(
                     << " values for " << pixels << " pixels; give one depth per pixel");
       return 0;
     }
-    std::vector<double> depths(locals * pixels);
-    for (std::size_t i = 0; i < depths.size(); ++i)
-      depths[i] = this->RayEndDepths->GetValue(vtkIdType(i % pixels));
-    ranks->AllReduce(depths, pixels, hvr::Reduction::Minimum);
-    lastSamples.resize(pixels);
-    for (std::size_t p = 0; p < pixels; ++p)
-      lastSamples[p] = lattice.LastSampleBefore(depths[p]);
-    lattice.LastSamples = lastSamples.data();
+    endDepths.resize(locals * pixels);
+    for (std::size_t i = 0; i < endDepths.size(); ++i)
+      endDepths[i] = this->RayEndDepths->GetValue(vtkIdType(i % pixels));
+    ranks->AllReduce(endDepths, pixels, hvr::Reduction::Minimum);
   }
+  auto endRays = [&endDepths](hvr::SampleLattice& l, std::vector<int>& lastSamples) {
+    if (endDepths.empty())
+      return;
+    lastSamples.resize(l.PixelCount());
+    for (std::size_t p = 0; p < lastSamples.size(); ++p)
+      lastSamples[p] = l.LastSampleBefore(endDepths[p]);
+    l.LastSamples = lastSamples.data();
+  };
+  std::vector<int> lastSamples;
+  endRays(lattice, lastSamples);
 
   const hvr::device::ScopedThreadLimit threads(this->NumberOfThreads);
   const hvr::device::Invoker invoker(
@@ -393,14 +402,30 @@ int vtkHybridVolumeRenderer::RequestData(
     float(this->Background[2]), float(this->Background[3]) };
   std::vector<hvr::RankFigures> all;
   hvr::Image image;
+  ErrorTargetChoice choice;
+  choice.Samples = this->SamplesPerRay;
+  choice.Integration = this->IntegrationMode;
   try
   {
+    if (this->ErrorTarget > 0 && this->IntegrationMode == INTEGRATION_SAMPLED)
+    {
+      // Pilot renders of this frame (hvr/ErrorEstimate.h); every rank takes the same decisions
+      // from rank 0's differences and the slowest rank's times.
+      choice = this->ChooseForErrorTarget(*ranks, invoker, meshes.Views, camera, bounds, table,
+        threshold, cellMemory, endRays);
+      if (choice.Samples != lattice.SamplesPerRay)
+      {
+        lattice = hvr::SampleLattice::Make(
+          camera, this->ImageSize[0], this->ImageSize[1], choice.Samples, bounds);
+        endRays(lattice, lastSamples);
+      }
+    }
     image = hvr::Render(*ranks, invoker, meshes.Views, lattice, table, threshold, background, all,
       [this, mainThread](double f) {
         if (std::this_thread::get_id() == mainThread)
           this->UpdateProgress(f);
       },
-      cellMemory, hvr::IntegrationMode(this->IntegrationMode));
+      cellMemory, hvr::IntegrationMode(choice.Integration));
   }
   catch (const std::exception& e)
   {
@@ -417,7 +442,7 @@ int vtkHybridVolumeRenderer::RequestData(
     return 1;
   // After the last collective: a failure here is rank 0's alone, and leaves no one waiting.
   const std::string failed =
-    hvr::MessageOfFailure("Output", [&] { this->FillOutput(image, all, peaks, output); });
+    hvr::MessageOfFailure("Output", [&] { this->FillOutput(image, all, peaks, choice, output); });
   if (!failed.empty())
   {
     output->Initialize();
@@ -458,7 +483,7 @@ double vtkHybridVolumeRenderer::CheckMemoryBudget(hvr::Ranks& ranks, int rank) c
 
 void vtkHybridVolumeRenderer::FillOutput(const hvr::Image& image,
   const std::vector<hvr::RankFigures>& all, const std::vector<double>& peaks,
-  vtkImageData* output)
+  const ErrorTargetChoice& choice, vtkImageData* output)
 {
   using F = hvr::RankFigures;
   output->SetExtent(0, image.Width - 1, 0, image.Height - 1, 0, 0);
@@ -510,6 +535,96 @@ void vtkHybridVolumeRenderer::FillOutput(const hvr::Image& image,
     add(F::TransferSecondsName(m), transfer);
   }
   add("PeakResidentBytes", peaks);
+  // The frame's accuracy: what it was asked for (0: a sample count instead), what it chose, and
+  // the estimate's error and cost (NaN: not estimated).
+  add("ErrorTarget", { this->IntegrationMode == INTEGRATION_SAMPLED ? this->ErrorTarget : 0.0 });
+  add("EstimatedError", { choice.EstimatedError });
+  add("SamplesPerRayUsed", { double(choice.Samples) });
+  add("IntegrationModeUsed", { double(choice.Integration) });
+  add("ErrorEstimateSeconds", { choice.Seconds });
+  add("ErrorEstimatePilots", { double(choice.Pilots) });
+}
+
+vtkHybridVolumeRenderer::ErrorTargetChoice vtkHybridVolumeRenderer::ChooseForErrorTarget(
+  hvr::Ranks& ranks, const hvr::device::Invoker& invoker, const std::vector<hvr::TetMesh>& meshes,
+  const hvr::Camera& camera, const double bounds[6], const hvr::TransferFunctionTable& table,
+  double threshold, double cellMemory,
+  const std::function<void(hvr::SampleLattice&, std::vector<int>&)>& endRays) const
+{
+  namespace estimate = hvr::errorestimate;
+  const double target = this->ErrorTarget;
+  ErrorTargetChoice choice;
+  choice.Samples = this->SamplesPerRay; // what the exact mode's lattice takes: no sampling
+  choice.Integration = INTEGRATION_SAMPLED;
+  const auto start = std::chrono::steady_clock::now();
+  // Rays that end at opaque geometry end per pixel of the full image: those pilots keep its size.
+  int width = this->ImageSize[0], height = this->ImageSize[1];
+  if (!this->RayEndDepths)
+    estimate::PilotImageSize(width, height, width, height);
+  const float transparent[4] = { 0, 0, 0, 0 };
+  const std::size_t locals = std::size_t(ranks.LocalCount());
+  // One pilot: its image's difference from the previous pilot's on rank 0, and the slowest
+  // rank's time, the same on every rank.
+  hvr::Image previous;
+  auto pilot = [&](int samples, hvr::IntegrationMode integration, double& difference) {
+    hvr::SampleLattice lattice = hvr::SampleLattice::Make(camera, width, height, samples, bounds);
+    std::vector<int> lastSamples;
+    endRays(lattice, lastSamples);
+    std::vector<hvr::RankFigures> figures;
+    const auto begin = std::chrono::steady_clock::now();
+    hvr::Image image = hvr::Render(ranks, invoker, meshes, lattice, table, threshold, transparent,
+      figures, nullptr, cellMemory, integration);
+    std::vector<double> shared(2 * locals, 0.0);
+    shared[1] = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+    if (ranks.Rank(0) == 0 && integration == hvr::IntegrationMode::Sampled)
+    {
+      shared[0] = previous.Rgba.empty() ? 0.0 : estimate::RmsDifference(previous, image);
+      previous = std::move(image);
+    }
+    ranks.AllReduce(shared, 2, hvr::Reduction::Maximum);
+    ++choice.Pilots;
+    difference = shared[0];
+    return shared[1];
+  };
+  estimate::Model model;
+  std::vector<double> seconds;
+  for (int samples = estimate::FirstPilotSamples; !model.Enough(target); samples *= 2)
+  {
+    double difference = 0;
+    seconds.push_back(pilot(samples, hvr::IntegrationMode::Sampled, difference));
+    model.AddPilot(samples, difference);
+  }
+  const double needed = model.SamplesFor(target);
+  bool exact = target < estimate::MinimumSampledTarget ||
+    needed > hvr::SampleLattice::MaximumSamplesPerRay;
+  if (!exact)
+  {
+    // The sampled pilots' time, linear in the samples per ray through the last two, at the
+    // samples needed; where that is well above the last pilot's, an exact pilot at the same size
+    // says whether exact integration is faster.
+    const std::size_t k = seconds.size();
+    const double last = model.LastPilotSamples();
+    const double slope = std::max(0.0, (seconds[k - 1] - seconds[k - 2]) / (last / 2));
+    const double sampled = seconds[k - 1] + slope * (needed - last);
+    if (sampled > 2 * seconds[k - 1])
+    {
+      double unused = 0;
+      exact = pilot(1, hvr::IntegrationMode::Exact, unused) < sampled;
+    }
+  }
+  if (exact)
+  {
+    // The exact mode's error is the table's alone (docs/accuracy.md), not estimated here.
+    choice.Integration = INTEGRATION_EXACT;
+    choice.EstimatedError = 0.0;
+  }
+  else
+  {
+    choice.Samples = int(needed);
+    choice.EstimatedError = model.ErrorAt(needed);
+  }
+  choice.Seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return choice;
 }
 
 void vtkHybridVolumeRenderer::PrintSelf(ostream& os, vtkIndent indent)
@@ -519,6 +634,7 @@ void vtkHybridVolumeRenderer::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "SmallCellThreshold: " << this->SmallCellThreshold << "\n";
   os << indent << "SamplesPerRay: " << this->SamplesPerRay << "\n";
   os << indent << "IntegrationMode: " << this->IntegrationMode << "\n";
+  os << indent << "ErrorTarget: " << this->ErrorTarget << "\n";
   os << indent << "ImageSize: " << this->ImageSize[0] << " " << this->ImageSize[1] << "\n";
   os << indent << "CameraMode: " << this->CameraMode << "\n";
   os << indent << "CameraPosition: " << this->CameraPosition[0] << " " << this->CameraPosition[1]

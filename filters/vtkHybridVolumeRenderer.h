@@ -19,13 +19,23 @@
 
 #include <vtkImageAlgorithm.h>
 
+#include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
 namespace hvr
 {
+struct Camera;
 struct Image;
 struct RankFigures;
+struct SampleLattice;
+struct TetMesh;
+class TransferFunctionTable;
+namespace device
+{
+class Invoker;
+}
 }
 
 class vtkImageData;
@@ -108,6 +118,19 @@ public:
   /// and time.
   vtkSetClampMacro(IntegrationMode, int, INTEGRATION_SAMPLED, INTEGRATION_EXACT);
   vtkGetMacro(IntegrationMode, int);
+  ///@}
+
+  ///@{
+  /// An error target instead of a sample count: the RMSE over the R, G and B of the visible
+  /// pixels that a frame may have against the exact image, in colour units (1/255 = one 8-bit
+  /// step). With a positive target and INTEGRATION_SAMPLED, each frame chooses its samples per
+  /// ray from pilot renders of itself (hvr/ErrorEstimate.h), or integrates exactly where that is
+  /// estimated faster or the target is beyond sampling's reach, and SamplesPerRay is not used.
+  /// The output's field data says what the frame chose: EstimatedError, SamplesPerRayUsed,
+  /// IntegrationModeUsed, ErrorEstimateSeconds (the pilots' time, on top of the frame's) and
+  /// ErrorEstimatePilots. Default 0: SamplesPerRay decides.
+  vtkSetClampMacro(ErrorTarget, double, 0.0, 1.0);
+  vtkGetMacro(ErrorTarget, double);
   ///@}
 
   ///@{
@@ -263,6 +286,7 @@ protected:
   double SmallCellThreshold = 0.0;
   int SamplesPerRay = 1000;
   int IntegrationMode = INTEGRATION_SAMPLED;
+  double ErrorTarget = 0.0;
   int ImageSize[2] = { 512, 512 };
   int CameraMode = CAMERA_MID_ZOOM;
   double CameraPosition[3] = { 0, 0, 1 };
@@ -290,9 +314,26 @@ private:
   /// available memory); returns what the limit leaves for the cells' memory (0: no limit known).
   double CheckMemoryBudget(hvr::Ranks& ranks, int rank) const;
 
-  /// Rank 0's output: the image, and every rank's figures in field data.
+  /// What a frame renders with, and for an error target what it estimated.
+  struct ErrorTargetChoice
+  {
+    int Samples = 0;
+    int Integration = INTEGRATION_SAMPLED;
+    double EstimatedError = std::numeric_limits<double>::quiet_NaN(); ///< NaN: no estimate
+    double Seconds = 0; ///< the pilots' time
+    int Pilots = 0;
+  };
+
+  /// The pilot renders of hvr/ErrorEstimate.h and what they choose for ErrorTarget; the same on
+  /// every rank. endRays gives a lattice its last samples before RayEndDepths.
+  ErrorTargetChoice ChooseForErrorTarget(hvr::Ranks& ranks, const hvr::device::Invoker& invoker,
+    const std::vector<hvr::TetMesh>& meshes, const hvr::Camera& camera, const double bounds[6],
+    const hvr::TransferFunctionTable& table, double threshold, double cellMemory,
+    const std::function<void(hvr::SampleLattice&, std::vector<int>&)>& endRays) const;
+
+  /// Rank 0's output: the image, every rank's figures and the frame's accuracy in field data.
   void FillOutput(const hvr::Image& image, const std::vector<hvr::RankFigures>& all,
-    const std::vector<double>& peaks, vtkImageData* output);
+    const std::vector<double>& peaks, const ErrorTargetChoice& choice, vtkImageData* output);
 
   vtkHybridVolumeRenderer(const vtkHybridVolumeRenderer&) = delete;
   void operator=(const vtkHybridVolumeRenderer&) = delete;

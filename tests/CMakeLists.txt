@@ -60,6 +60,30 @@ foreach (scene fire cube)
   set_tests_properties(${name} PROPERTIES TIMEOUT 300)
 endforeach ()
 
+# An error target instead of a sample count: the error it gives, against the exact image.
+foreach (scene head fire cube)
+  set(name ErrorTarget.MeasuredErrorMeetsTheTarget.${scene})
+  add_test(NAME ${name}
+    COMMAND ${HVR_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/examples/TestErrorTarget.py
+      --hvr-render $<TARGET_FILE:hvr-render> --hvr-reference $<TARGET_FILE:hvr-reference>
+      --data-dir ${HVR_DATA_DIR} --scene ${scene}
+      --workdir ${CMAKE_CURRENT_BINARY_DIR}/ErrorTarget.${scene})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 300)
+endforeach ()
+
+# Agreement with VTK's exact integrator (vtkUnstructuredGridVolumeRayCastMapper with the linear
+# ray integrator, ParaView's VTK in /usr/bin/python3, on an X server of its own).
+find_program(HVR_XVFB_RUN xvfb-run REQUIRED)
+foreach (scene fire cube)
+  set(name VtkAgreement.ExactIntegratorMatchesHvr.${scene})
+  add_test(NAME ${name}
+    COMMAND ${HVR_XVFB_RUN} -a ${HVR_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/examples/TestVtkAgreement.py
+      --hvr-render $<TARGET_FILE:hvr-render> --hvr-reference $<TARGET_FILE:hvr-reference>
+      --data-dir ${HVR_DATA_DIR} --scene ${scene}
+      --workdir ${CMAKE_CURRENT_BINARY_DIR}/VtkAgreement.${scene})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 300)
+endforeach ()
+
 # The study's quick mode, and its write-up against its own measurements.
 add_test(NAME Study.QuickModeTablesHoldTheValuesItMeasured
   COMMAND ${HVR_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/TestStudy.py

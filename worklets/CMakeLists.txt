@@ -6,6 +6,7 @@ add_library(hvrWorklets STATIC
   hvr/AssessCells.cxx
   hvr/Composite.cxx
   hvr/Decomposition.cxx
+  hvr/ErrorEstimate.cxx
   hvr/Exchange.cxx
   hvr/Gather.cxx
   hvr/PhaseTimer.cxx
