@@ -100,6 +100,23 @@
         </Documentation>
       </IntVectorProperty>
 
+      <DoubleVectorProperty name="ErrorTarget" label="Error Target" command="SetErrorTarget"
+                            number_of_elements="1" default_values="0"
+                            panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="1" />
+        <Documentation>
+          An error target instead of a sample count: the root-mean-square error of the image's
+          colours over the visible pixels that a frame may have, as a fraction of full
+          intensity (0.0039 is one 8-bit step, 1/255). Above 0, each frame first renders a few
+          small pilot images to estimate how its error falls with the samples per ray, then
+          takes the fewest samples per ray that meet the target, or integrates exactly where
+          that is estimated faster (or the target is below 0.02/255), and Samples Per Ray is not
+          used. The pilots add to the render time. Default 0: Samples Per Ray decides.
+          With Exact integration it is not used. docs/accuracy.md compares the estimate with the
+          measured error.
+        </Documentation>
+      </DoubleVectorProperty>
+
       <IntVectorProperty name="ImageSize" command="SetImageSize" number_of_elements="2"
                          default_values="512 512">
         <IntRangeDomain name="range" min="1 1" />

@@ -79,6 +79,20 @@
           render. Default 1000.
         </Documentation>
       </IntVectorProperty>
+      <DoubleVectorProperty name="HVRErrorTarget" label="Error Target"
+                            command="SetErrorTarget" number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0" max="1" />
+        <Documentation>
+          An error target instead of a sample count: the root-mean-square error of the image's
+          colours over the visible pixels that a frame may have, as a fraction of full
+          intensity (0.0039 is one 8-bit step, 1/255). Above 0, each frame first renders a few
+          small pilot images to estimate how its error falls with the samples per ray, then
+          takes the fewest samples per ray that meet the target, or integrates exactly where
+          that is estimated faster (or the target is below 0.02/255), and Samples Per Ray is not
+          used. The pilots add to the render time. Default 0: Samples Per Ray decides.
+          Interactive renders take Samples Per Ray reduced as before, without pilots.
+        </Documentation>
+      </DoubleVectorProperty>
       <IntVectorProperty name="HVRMode" label="Mode" command="SetMode" number_of_elements="1"
                          default_values="2">
         <EnumerationDomain name="enum">
@@ -152,6 +166,7 @@
         <ExposedProperties>
           <PropertyGroup label="HVR Volume">
             <Property name="HVRSamplesPerRay" panel_visibility="advanced" />
+            <Property name="HVRErrorTarget" panel_visibility="advanced" />
             <Property name="HVRMode" panel_visibility="advanced" />
             <Property name="HVRSmallCellThreshold" panel_visibility="advanced" />
             <Property name="HVRDevice" panel_visibility="advanced" />
@@ -186,6 +201,7 @@
         <ExposedProperties>
           <PropertyGroup label="HVR Volume">
             <Property name="HVRSamplesPerRay" panel_visibility="advanced" />
+            <Property name="HVRErrorTarget" panel_visibility="advanced" />
             <Property name="HVRMode" panel_visibility="advanced" />
             <Property name="HVRSmallCellThreshold" panel_visibility="advanced" />
             <Property name="HVRDevice" panel_visibility="advanced" />
@@ -220,6 +236,7 @@
         <ExposedProperties>
           <PropertyGroup label="HVR Volume">
             <Property name="HVRSamplesPerRay" panel_visibility="advanced" />
+            <Property name="HVRErrorTarget" panel_visibility="advanced" />
             <Property name="HVRMode" panel_visibility="advanced" />
             <Property name="HVRSmallCellThreshold" panel_visibility="advanced" />
             <Property name="HVRDevice" panel_visibility="advanced" />

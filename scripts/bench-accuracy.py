@@ -6,7 +6,8 @@
 For the built-in head, fire_ug and the closed-form cube (hvr-reference --case colour-ramp), at
 256x256 with a transparent background: hvr-render at each samples-per-ray count against the exact
 image, with RMSE, max error and PSNR (8-bit units over the visible pixels, scripts/hvraccuracy.py)
-and the render time. The exact image is hvr-reference (the transfer function by its definition)
+and the render time, and for a few error targets (hvr-render --error) the samples per ray
+chosen, the estimated and the measured error and the time with the pilot renders. The exact image is hvr-reference (the transfer function by its definition)
 for the head and fire, and the closed form for the cube; the table's share of the error
 (hvr-reference --through-table against hvr-reference) and, for the cube, the reference's own
 error against the closed form are rows of their own.
@@ -37,6 +38,9 @@ DEFAULT_SAMPLES = 1000
 # accepts them, its row is skipped and the table says so.
 EXACT_MODE = ["--integration", "exact"]
 DIFFERENCE_SAMPLES = [100, 1000]
+# hvr-render --error: the target, the estimate it chose by, the error measured, and the time of
+# the frame and of its pilot renders (worklets/hvr/ErrorEstimate.h).
+ERROR_TARGETS = ["1/255", "0.1/255", "0.01/255"]
 
 
 def run(command, check=True):
@@ -125,6 +129,10 @@ def measure(args, work):
             hvraccuracy.read_rgba(table_raw, width, height), exact)
         print("   table alone (hvr-reference --through-table): RMSE %.3g, max %.3g"
               % (entry["table_share"]["rmse"], entry["table_share"]["max"]), flush=True)
+        entry["error_targets"] = error_targets(args, name, scene, work, exact, width, height)
+        if args.error_targets_only:
+            results[name] = entry
+            continue
         images = {}
         for n in SAMPLES:
             raw = os.path.join(work, "%s-%d.raw" % (name, n))
@@ -159,6 +167,42 @@ def measure(args, work):
         results[name] = entry
         draw_differences(args, name, label, exact, images)
     return results
+
+
+def error_targets(args, name, scene, work, exact, width, height):
+    """A row per ERROR_TARGETS: what hvr-render --error chose and estimated, what it measured."""
+    rows = []
+    for target in ERROR_TARGETS:
+        raw = os.path.join(work, "%s-error.raw" % name)
+        timing, _ = render(args, scene, DEFAULT_SAMPLES, raw,
+                           os.path.join(work, "%s-error.png" % name), ["--error", target])
+        with open(raw + ".json") as f:
+            t = json.load(f)
+        row = dict(target=target, target_rmse=255.0 * t["error_target"],
+                   estimated_rmse=255.0 * t["estimated_error"], integration=t["integration"],
+                   samples_per_ray=t["samples_per_ray"], pilots=t["error_estimate_pilots"],
+                   pilot_seconds=t["error_estimate_seconds"], **timing,
+                   **hvraccuracy.errors(hvraccuracy.read_rgba(raw, width, height), exact))
+        rows.append(row)
+        print("   --error %s: %s, %s samples per ray, estimated RMSE %.4g, measured %.4g, "
+              "frame %.3f s + %d pilots %.3f s"
+              % (target, row["integration"], row["samples_per_ray"], row["estimated_rmse"],
+                 row["rmse"], row["seconds"], row["pilots"], row["pilot_seconds"]), flush=True)
+    return rows
+
+
+def error_target_table(results):
+    lines = ["| scene | --error | chosen | estimated RMSE | measured RMSE | measured / target "
+             "| frame (s) | pilots | pilots (s) |", "|---|---|---|---|---|---|---|---|---|"]
+    for name, entry in results.items():
+        for r in entry.get("error_targets", []):
+            chosen = ("exact" if r["integration"] == "exact"
+                      else "%d samples per ray" % r["samples_per_ray"])
+            lines.append("| %s | %s | %s | %.3g | %.3g | %.2f | %.3f | %d | %.3f |"
+                         % (name, r["target"], chosen, r["estimated_rmse"], r["rmse"],
+                            r["rmse"] / r["target_rmse"], r["seconds"], r["pilots"],
+                            r["pilot_seconds"]))
+    return "\n".join(lines)
 
 
 def draw_differences(args, name, label, exact, images):
@@ -278,6 +322,8 @@ def main():
     p.add_argument("--output", default="bench-accuracy.json")
     p.add_argument("--images", default=os.path.join(root, "docs", "images"))
     p.add_argument("--markdown", action="store_true", help="also print the table as markdown")
+    p.add_argument("--error-targets-only", action="store_true",
+                   help="only the error-target rows (no sample sweep, plot or images)")
     args = p.parse_args()
     if not args.data_dir:
         args.data_dir = os.path.join(root, ".cache", "data")
@@ -291,10 +337,13 @@ def main():
     start = time.monotonic()
     with tempfile.TemporaryDirectory(prefix="hvr-bench-accuracy-") as work:
         results = measure(args, work)
-    draw_plot(args, results)
+    if not args.error_targets_only:
+        draw_plot(args, results)
+        print()
+        print(table(results, markdown=False))
     print()
-    print(table(results, markdown=False))
-    if args.markdown:
+    print(error_target_table(results))
+    if args.markdown and not args.error_targets_only:
         print()
         print(table(results, markdown=True))
     with open(args.output + ".part", "w") as f:

@@ -116,6 +116,7 @@ void vtkHVRVolumeMapper::Render(vtkRenderer* renderer, vtkVolume* volume)
   hvr->SetSamplesPerRay(this->LastRenderWasInteractive
       ? std::max(1, this->SamplesPerRay / this->InteractiveSampleReduction)
       : this->SamplesPerRay);
+  hvr->SetErrorTarget(this->LastRenderWasInteractive ? 0.0 : this->ErrorTarget);
   vtkVolumeProperty* property = volume->GetProperty();
   hvr->SetColorTransferFunction(property->GetRGBTransferFunction(0));
   hvr->SetScalarOpacity(property->GetScalarOpacity(0));

@@ -64,6 +64,14 @@ public:
   ///@}
 
   ///@{
+  /// The error target of a still render (vtkHybridVolumeRenderer::ErrorTarget); interactive
+  /// renders take the reduced SamplesPerRay instead, without the target's pilot renders.
+  /// Default 0: SamplesPerRay.
+  vtkSetClampMacro(ErrorTarget, double, 0.0, 1.0);
+  vtkGetMacro(ErrorTarget, double);
+  ///@}
+
+  ///@{
   /// The bounds this volume reports: those of the whole data over all ranks (the
   /// representation sets them), or, when never set or inverted, the local input's.
   vtkSetVector6Macro(VolumeBounds, double);
@@ -101,6 +109,7 @@ protected:
   int InteractiveImageReduction = 2;
   int InteractiveSampleReduction = 4;
   int SamplesPerRay = 1000;
+  double ErrorTarget = 0.0;
   bool LastRenderWasInteractive = false;
   double VolumeBounds[6] = { 1, -1, 1, -1, 1, -1 };
 

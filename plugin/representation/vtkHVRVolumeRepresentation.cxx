@@ -52,6 +52,11 @@ void vtkHVRVolumeRepresentation::SetSamplesPerRay(int samples)
   this->Mapper->SetSamplesPerRay(samples);
 }
 
+void vtkHVRVolumeRepresentation::SetErrorTarget(double target)
+{
+  this->Mapper->SetErrorTarget(target);
+}
+
 void vtkHVRVolumeRepresentation::SetDevice(int device)
 {
   this->Mapper->GetHybridRenderer()->SetDevice(device);

@@ -33,6 +33,7 @@ public:
   void SetMode(int mode);
   void SetSmallCellThreshold(double threshold);
   void SetSamplesPerRay(int samples);
+  void SetErrorTarget(double target); ///< still renders only (default 0: SamplesPerRay)
   void SetDevice(int device);
   void SetNumberOfThreads(int threads);
   ///@}
