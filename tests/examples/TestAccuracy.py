@@ -102,13 +102,29 @@ def check_exact(args, scene, size, exact):
     print("ok")
 
 
-def main():
-    p = argparse.ArgumentParser(description=__doc__)
+def parser(description, scenes):
+    """The options the accuracy tests share: the two programs, the data and work folders and the
+    scene."""
+    p = argparse.ArgumentParser(description=description)
     p.add_argument("--hvr-render", required=True)
     p.add_argument("--hvr-reference", required=True)
     p.add_argument("--data-dir", required=True)
     p.add_argument("--workdir", required=True)
-    p.add_argument("--scene", choices=["fire", "cube", "options"], required=True)
+    p.add_argument("--scene", choices=scenes, required=True)
+    return p
+
+
+def cube_scene(args):
+    """Writes the closed-form case colour-ramp to the work folder; hvr-render's options for it."""
+    prefix = os.path.join(args.workdir, "colour-ramp")
+    out = run([args.hvr_reference, "--case", "colour-ramp", "--write-case", prefix])
+    unit = out.split("--unit-distance")[1].split()[0]
+    return ["--input", prefix + ".vtu", "--array", "f", "--tf", prefix + ".json",
+            "--unit-distance", unit]
+
+
+def main():
+    p = parser(__doc__, ["fire", "cube", "options"])
     p.add_argument("--integration", choices=["sampled", "exact"], default="sampled")
     args = p.parse_args()
     os.makedirs(args.workdir, exist_ok=True)
@@ -121,11 +137,7 @@ def main():
         scene = ["--input", os.path.join(args.data_dir, "fire_ug.vtu"), "--array", "t"]
         run([args.hvr_reference] + scene + size + ["--through-table", "--output-raw", reference])
     else:
-        prefix = os.path.join(args.workdir, "colour-ramp")
-        out = run([args.hvr_reference, "--case", "colour-ramp", "--write-case", prefix])
-        unit = out.split("--unit-distance")[1].split()[0]
-        scene = ["--input", prefix + ".vtu", "--array", "f", "--tf", prefix + ".json",
-                 "--unit-distance", unit]
+        scene = cube_scene(args)
         run([args.hvr_reference, "--case", "colour-ramp", "--closed-form"] + size +
             ["--output-raw", reference])
     exact = hvraccuracy.read_rgba(reference, WIDTH, HEIGHT)

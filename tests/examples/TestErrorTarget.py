@@ -16,7 +16,6 @@ then also hold (only on the cube, whose exact render is fast).
 
 Measured (docs/accuracy.md gives the command): RMSE / E between 0.15 and 0.95 on every scene."""
 
-import argparse
 import json
 import os
 import sys
@@ -24,7 +23,7 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "scripts"))
 import hvraccuracy  # noqa: E402
-from TestAccuracy import run  # noqa: E402
+from TestAccuracy import cube_scene, parser, run  # noqa: E402
 
 WIDTH, HEIGHT = 128, 128
 TARGETS = ["1/255", "0.1/255"]
@@ -38,23 +37,13 @@ def value(fraction):
 
 
 def main():
-    p = argparse.ArgumentParser(description=__doc__)
-    p.add_argument("--hvr-render", required=True)
-    p.add_argument("--hvr-reference", required=True)
-    p.add_argument("--data-dir", required=True)
-    p.add_argument("--workdir", required=True)
-    p.add_argument("--scene", choices=["head", "fire", "cube"], required=True)
-    args = p.parse_args()
+    args = parser(__doc__, ["head", "fire", "cube"]).parse_args()
     os.makedirs(args.workdir, exist_ok=True)
     size = ["--size", "%dx%d" % (WIDTH, HEIGHT), "--background", "0,0,0,0"]
     reference = os.path.join(args.workdir, "reference.raw")
     targets = list(TARGETS)
     if args.scene == "cube":
-        prefix = os.path.join(args.workdir, "colour-ramp")
-        out = run([args.hvr_reference, "--case", "colour-ramp", "--write-case", prefix])
-        unit = out.split("--unit-distance")[1].split()[0]
-        scene = ["--input", prefix + ".vtu", "--array", "f", "--tf", prefix + ".json",
-                 "--unit-distance", unit]
+        scene = cube_scene(args)
         run([args.hvr_reference, "--case", "colour-ramp", "--closed-form"] + size +
             ["--output-raw", reference])
         targets.append(EXACT_TARGET)

@@ -37,11 +37,9 @@ Bar: the RMSE over the R, G and B of the pixels visible in HVR's image (hvraccur
 (one 8-bit step), both for --integration exact and for the default 1000 samples per ray. The
 RMSE with VTK's rays left at the pixel corners is printed too, to show that the mapping matters."""
 
-import argparse
 import json
 import math
 import os
-import subprocess
 import sys
 
 import numpy as np
@@ -49,7 +47,7 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "scripts"))
 import hvraccuracy  # noqa: E402
-from TestAccuracy import run  # noqa: E402
+from TestAccuracy import cube_scene, parser, run  # noqa: E402
 
 from vtkmodules.util.numpy_support import vtk_to_numpy  # noqa: E402
 from vtkmodules.vtkCommonDataModel import vtkPiecewiseFunction  # noqa: E402
@@ -180,21 +178,14 @@ def displayed(image):
 
 
 def main():
-    p = argparse.ArgumentParser(description=__doc__)
-    p.add_argument("--hvr-render", required=True)
-    p.add_argument("--hvr-reference", required=True)
-    p.add_argument("--data-dir", required=True)
-    p.add_argument("--workdir", required=True)
-    p.add_argument("--scene", choices=["fire", "cube"], required=True)
-    args = p.parse_args()
+    args = parser(__doc__, ["fire", "cube"]).parse_args()
     os.makedirs(args.workdir, exist_ok=True)
 
     if args.scene == "fire":
         source, array = os.path.join(args.data_dir, "fire_ug.vtu"), "t"
     else:
-        prefix = os.path.join(args.workdir, "colour-ramp")
-        run([args.hvr_reference, "--case", "colour-ramp", "--write-case", prefix])
-        source, array = prefix + ".vtu", "f"
+        cube_scene(args)
+        source, array = os.path.join(args.workdir, "colour-ramp.vtu"), "f"
     reader = vtkXMLUnstructuredGridReader()
     reader.SetFileName(source)
     tetrahedra = vtkDataSetTriangleFilter()
