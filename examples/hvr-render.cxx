@@ -138,7 +138,7 @@ bool WriteTimings(vtkFieldData* fields, const hvr::RenderOptions& o)
     if ((needsTarget && !target) || !std::isfinite(v))
       return std::string("null");
     char text[64];
-    std::snprintf(text, sizeof text, "%.6g", v);
+    std::snprintf(text, sizeof text, "%.9g", v);
     return std::string(text);
   };
   if (!o.Quiet && target)

@@ -586,6 +586,14 @@ vtkHybridVolumeRenderer::ErrorTargetChoice vtkHybridVolumeRenderer::ChooseForErr
     difference = shared[0];
     return shared[1];
   };
+  if (target < estimate::MinimumSampledTarget)
+  {
+    // Beyond the sampled mode's reach whatever the pilots say. The exact mode's error is the
+    // table's alone (docs/accuracy.md), not estimated here.
+    choice.Integration = INTEGRATION_EXACT;
+    choice.EstimatedError = 0.0;
+    return choice;
+  }
   estimate::Model model;
   std::vector<double> seconds;
   for (int samples = estimate::FirstPilotSamples; !model.Enough(target); samples *= 2)
@@ -595,8 +603,7 @@ vtkHybridVolumeRenderer::ErrorTargetChoice vtkHybridVolumeRenderer::ChooseForErr
     model.AddPilot(samples, difference);
   }
   const double needed = model.SamplesFor(target);
-  bool exact = target < estimate::MinimumSampledTarget ||
-    needed > hvr::SampleLattice::MaximumSamplesPerRay;
+  bool exact = needed > hvr::SampleLattice::MaximumSamplesPerRay;
   if (!exact)
   {
     // The sampled pilots' time, linear in the samples per ray through the last two, at the

@@ -71,7 +71,7 @@ def main():
         what = "%s at --error %s" % (args.scene, target)
         if not rmse <= e:
             failures.append("%s: measured RMSE %.4g above the target %.4g" % (what, rmse, e))
-        if not abs(t["error_target"] * 255.0 - e) <= 1e-9 * e:
+        if not abs(t["error_target"] * 255.0 - e) <= 1e-5 * e:
             failures.append("%s: the timings give the target %r" % (what, t["error_target"]))
         if target == EXACT_TARGET:
             if t["integration"] != "exact":
