@@ -64,7 +64,7 @@ order ray casting. With no --input it renders the built-in MRI head as tetrahedr
   --error E             ask for an accuracy instead of a sample count: the root-mean-square
                         error of the image's colours over the visible pixels, as a fraction of
                         full intensity, for example 1/255 (one 8-bit step) or 0.004. Each frame
-                        first renders a few small, cheap pilot images to estimate how the
+                        first renders a few small pilot images to estimate how the
                         error falls with the samples per ray, then takes the fewest samples
                         that meet E (or integrates exactly, where that is estimated faster or E
                         is below 0.02/255); --samples-per-ray is then not used. The pilots add
