@@ -114,8 +114,13 @@ void Configure(vtkHybridVolumeRenderer* filter, const RenderOptions& o)
   filter->SetSamplesPerRay(o.SamplesPerRay);
   filter->SetIntegrationMode(int(ParseIntegrationMode(o.Integration)));
   if (!(o.ErrorTarget >= 0 && o.ErrorTarget < 1))
-    throw Error("--error takes the RMSE a frame may have in colour units, above 0 and below 1 "
-                "(for example 1/255, one 8-bit step), not " + std::to_string(o.ErrorTarget));
+  {
+    std::ostringstream text;
+    text << "--error takes the RMSE a frame may have in colour units, above 0 and below 1 (for "
+            "example 1/255, one 8-bit step), not "
+         << o.ErrorTarget;
+    throw Error(text.str());
+  }
   if (o.ErrorTarget > 0 && ParseIntegrationMode(o.Integration) == IntegrationMode::Exact)
     throw Error("--error chooses the samples per ray of the sampled integration, and "
                 "--integration exact has no sampling error; give one of them");

@@ -179,6 +179,13 @@ def option_cases():
         Case("cells above what the memory limit leaves after the image", good,
              base + ["--size", "512x512", "--mode", "object", "--memory-limit", "23"],
              "rank 0's partial composites and large cells need about"),
+        Case("error target of 1 or more", good, base + ["--error", "2/1"],
+             "--error takes the RMSE a frame may have in colour units, above 0 and below 1"),
+        Case("error target not a number", good, base + ["--error", "1/x"],
+             "--error takes a number or a fraction, for example 0.004 or 1/255, not '1/x'"),
+        Case("error target with exact integration", good,
+             base + ["--error", "1/255", "--integration", "exact"],
+             "--integration exact has no sampling error; give one of them"),
         Case("unknown option", good, base + ["--sampels-per-ray", "10"],
              "unknown option '--sampels-per-ray'"),
     ]
