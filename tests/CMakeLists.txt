@@ -102,6 +102,9 @@ hvr_plugin_test(TestPvbatchOrbit TestPvbatchOrbit.py --pvbatch ${HVR_PVBATCH})
 hvr_plugin_test(TestPvbatchPieces TestPvbatchPieces.py --pvbatch ${HVR_PVBATCH})
 hvr_plugin_test(TestClientServer TestClientServer.py --pvserver ${HVR_PVSERVER}
   --pvpython ${HVR_PVPYTHON} --ranks 2)
+# HVR Volume with opaque geometry on pvserver's 2 ranks equals builtin; both render under Xvfb.
+hvr_plugin_test(TestClientServer.Representation TestClientServer.py --pvserver ${HVR_PVSERVER}
+  --pvpython ${HVR_PVPYTHON} --ranks 2 --representation --xvfb-run ${HVR_XVFB_RUN})
 hvr_plugin_test(TestGui TestGui.py --paraview ${HVR_PARAVIEW} --xvfb-run ${HVR_XVFB_RUN})
 # HVR Volume in the GUI: one paraview run, then one test per identity on its screenshots.
 hvr_plugin_test(RepresentationGui.Runs TestRepresentation.py --paraview ${HVR_PARAVIEW}

@@ -2,8 +2,10 @@
 # SPDX-License-Identifier: BSD-3-Clause
 """Client-server: mpiexec -n 2 pvserver on a free loopback port, a pvpython client that connects,
 loads the plugin on the server (and the client), runs the filter on the server's ranks and
-fetches the image to the client; the image equals hvr-render's. The server is stopped whatever
-happens."""
+fetches the image to the client; the image equals hvr-render's. With --representation, under
+Xvfb: HVR Volume on data split over the server's ranks, with an opaque slice and outline on
+every rank, gives the same screenshot as builtin (client_server_scene.py). The server is
+stopped whatever happens."""
 
 import os
 import signal
@@ -38,26 +40,93 @@ def stop(process):
             process.wait()
 
 
+def start_server(args, env, wrap=lambda command: command):
+    """mpiexec -n ranks pvserver on a free port, in a process group of its own; returns the
+    process and the port once it accepts connections."""
+    port = hvrtest.free_port()
+    log_path = os.path.join(args.workdir, "pvserver.log")
+    with open(log_path, "w") as log:
+        server = subprocess.Popen(
+            wrap(hvrtest.mpiexec(args, args.ranks, [args.pvserver, "--server-port=%d" % port])),
+            env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+    try:
+        wait_for(log_path, "Accepting connection", server, 120)
+    except AssertionError:
+        stop(server)
+        raise
+    return server, port
+
+
+def read_png(path):
+    from PIL import Image
+    import numpy as np
+    return np.asarray(Image.open(path).convert("RGB"), dtype=float)
+
+
+def representation(args):
+    """The same scene builtin and on the server's ranks; the volume and the slice are on every
+    rank, and the screenshots differ by at most one 8-bit step: builtin blends the volume over
+    the opaque image in the 8-bit framebuffer, several ranks blend it in float on rank 0 from
+    the depth-composited opaque image, and the two round apart by one step at most."""
+    import numpy as np
+    env = hvrtest.environment(args)
+    env["HVR_EXAMPLES"] = args.examples
+    scene = [args.pvpython, os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                                         "client_server_scene.py"),
+             "--plugin", args.plugin, "--input",
+             os.path.join(args.data_dir, "disk_out_ref.ex2")]
+
+    def shot(name, server=()):
+        png, record = (os.path.join(args.workdir, name + ext) for ext in (".png", ".json"))
+        hvrtest.run(hvrtest.under_xvfb(args, dict(env), scene + list(server) + [
+            "--output", png, "--record", record]), dict(env, LD_PRELOAD=""))
+        return read_png(png), hvrtest.read_timings(record)
+
+    builtin, _ = shot("builtin")
+    # The server's ranks render on an X display of their own.
+    server_env = dict(env)
+    wrap = lambda command: hvrtest.under_xvfb(args, server_env, command)
+    server, port = start_server(args, server_env, wrap)
+    try:
+        remote, record = shot("client", ["--server", "localhost:%d" % port])
+    finally:
+        stop(server)
+    everywhere = [0, args.ranks - 1]
+    if record["partitions"] != args.ranks or record["volume_ranks"] != everywhere or \
+            record["slice_ranks"] != everywhere:
+        raise AssertionError("the scene is not on all %d ranks: %s" % (args.ranks, record))
+    difference = np.abs(remote - builtin)
+    covered = float((builtin.max(axis=2) > 5).mean())
+    print("HVR Volume with a slice and an outline, pvserver on %d ranks vs builtin: 8-bit max "
+          "difference %g, %.2f%% of pixels differ, over %d x %d pixels (%.0f%% covered)" % (
+              args.ranks, difference.max(), 100 * float((difference.max(axis=2) > 0).mean()),
+              builtin.shape[1], builtin.shape[0], 100 * covered), flush=True)
+    if covered < 0.05:
+        raise AssertionError("the builtin image is nearly empty; the test shows nothing")
+    if difference.max() > 1:
+        raise AssertionError("the server's image differs from builtin by %g > 1"
+                             % difference.max())
+
+
 def main():
     p = hvrtest.parser(__doc__)
     p.add_argument("--pvserver", required=True)
     p.add_argument("--pvpython", required=True)
     p.add_argument("--ranks", type=int, default=2)
+    p.add_argument("--representation", action="store_true")
+    p.add_argument("--xvfb-run")
     args = hvrtest.setup(p.parse_args())
+    if args.representation:
+        representation(args)
+        return
     case = dict(input=os.path.join(args.data_dir, "disk_out_ref.ex2"), array="Temp",
                 mode="hybrid", threshold=8, size=(100, 80), samples_per_ray=250,
                 tf=hvrtest.write_test_preset(os.path.join(args.workdir, "preset.json")))
     expected, reference = hvrtest.cli_reference(args, case, "cli")
 
-    port = hvrtest.free_port()
-    log_path = os.path.join(args.workdir, "pvserver.log")
     env = hvrtest.environment(args)
-    with open(log_path, "w") as log:
-        server = subprocess.Popen(
-            hvrtest.mpiexec(args, args.ranks, [args.pvserver, "--server-port=%d" % port]),
-            env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+    server, port = start_server(args, env)
     try:
-        wait_for(log_path, "Accepting connection", server, 120)
         raw = os.path.join(args.workdir, "client.raw")
         timings = os.path.join(args.workdir, "client.json")
         hvrtest.run([args.pvpython, os.path.join(args.examples, "pvbatch", "hvr_render.py"),

@@ -176,13 +176,18 @@ def run_gui_script(args, name):
     env["HVR_GUI_WORKDIR"] = args.workdir
     env["HVR_GUI_INPUT"] = os.path.join(args.data_dir, "disk_out_ref.ex2")
     script = os.path.join(os.path.dirname(os.path.abspath(__file__)), name)
-    # The expat fix is preloaded into paraview alone: the X server must not get it.
-    del env["LD_PRELOAD"]
-    run([args.xvfb_run, "-a", "-s", "-screen 0 1280x1024x24", "env",
-         "LD_PRELOAD=" + args.xmlfix, args.paraview, "--script=" + script, "--exit"], env)
+    run(under_xvfb(args, env, [args.paraview, "--script=" + script, "--exit"]), env)
     error = os.path.join(args.workdir, "gui_error.txt")
     if os.path.exists(error):
         raise AssertionError("the GUI script failed:\n" + open(error).read())
+
+
+def under_xvfb(args, env, command):
+    """command under xvfb-run, on a display of its own. The expat fix is preloaded into command
+    alone: the X server must not get it, so it leaves env."""
+    env.pop("LD_PRELOAD", None)
+    return [args.xvfb_run, "-a", "-s", "-screen 0 1280x1024x24", "env",
+            "LD_PRELOAD=" + args.xmlfix] + command
 
 
 def free_port():
