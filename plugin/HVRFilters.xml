@@ -1,7 +1,9 @@
 <!-- SPDX-FileCopyrightText: HVR developers -->
 <!-- SPDX-License-Identifier: BSD-3-Clause -->
 <!-- The server-manager interface of vtkHybridVolumeRenderer. Every property's command is the
-     setter of the same name and its default is the C++ default (tests/plugin checks both). -->
+     setter of the same name and its default_values is the C++ default (tests/plugin checks
+     both); in ParaView, domains then choose the data's defaults as for ParaView's own volumes:
+     the array's transfer functions and the Scalar Opacity Unit Distance. -->
 <ServerManagerConfiguration>
   <ProxyGroup name="filters">
     <SourceProxy name="HybridVolumeRenderer" class="vtkHybridVolumeRenderer"
@@ -157,24 +159,43 @@
         </Documentation>
       </DoubleVectorProperty>
 
-      <ProxyProperty name="ColorTransferFunction" command="SetColorTransferFunction">
+      <!-- Both functions default to the selected array's own (the ones the colour map editor
+           edits), ranged to its data, through HVRArrayTransferFunctionDomain
+           (plugin/representation/vtkSMHVRArrayTransferFunctionDomain). -->
+      <ProxyProperty name="ColorTransferFunction" command="SetColorTransferFunction"
+                     panel_widget="proxy_editor">
         <ProxyGroupDomain name="groups">
           <Group name="lookup_tables" />
         </ProxyGroupDomain>
+        <HVRArrayTransferFunctionDomain name="array_function" function="color">
+          <RequiredProperties>
+            <Property name="Input" function="Input" />
+            <Property name="SelectInputScalars" function="ArraySelection" />
+          </RequiredProperties>
+        </HVRArrayTransferFunctionDomain>
         <Documentation>
-          A colour map, normally the scalar array's own (GetColorTransferFunction('name') in
-          pvpython; hvr_paraview.UseArrayTransferFunction(filter) sets both functions), edited
-          in ParaView's colour map editor. When none, Color Map Preset File or Cool to Warm.
+          The colour map. Default: the scalar array's own (GetColorTransferFunction('name') in
+          pvpython), ranged to its data, edited in ParaView's colour map editor;
+          hvr_paraview.UseArrayTransferFunction(filter) sets both functions again after the
+          array changes. When none, Color Map Preset File or Cool to Warm.
         </Documentation>
       </ProxyProperty>
 
-      <ProxyProperty name="ScalarOpacityFunction" command="SetScalarOpacity">
+      <ProxyProperty name="ScalarOpacityFunction" command="SetScalarOpacity"
+                     panel_widget="transfer_function_editor">
         <ProxyGroupDomain name="groups">
           <Group name="piecewise_functions" />
         </ProxyGroupDomain>
+        <HVRArrayTransferFunctionDomain name="array_function" function="opacity">
+          <RequiredProperties>
+            <Property name="Input" function="Input" />
+            <Property name="SelectInputScalars" function="ArraySelection" />
+          </RequiredProperties>
+        </HVRArrayTransferFunctionDomain>
         <Documentation>
-          An opacity function, normally the array's own (GetOpacityTransferFunction('name')),
-          edited in ParaView's colour map editor. When none, the Opacity Preset.
+          The opacity function. Default: the scalar array's own
+          (GetOpacityTransferFunction('name')), ranged to its data, edited in ParaView's colour
+          map editor. When none, the Opacity Preset.
         </Documentation>
       </ProxyProperty>
 
@@ -209,9 +230,16 @@
       <DoubleVectorProperty name="OpacityUnitDistance" command="SetOpacityUnitDistance"
                             number_of_elements="1" default_values="0">
         <DoubleRangeDomain name="range" min="0" />
+        <!-- ParaView's default for a volume's Scalar Opacity Unit Distance. -->
+        <BoundsDomain name="bounds" mode="approximate_cell_length">
+          <RequiredProperties>
+            <Property name="Input" function="Input" />
+          </RequiredProperties>
+        </BoundsDomain>
         <Documentation>
           The sample spacing for which the opacities hold, as a volume's Scalar Opacity Unit
-          Distance. Default 0: automatic, the data bounds' diagonal / 500.
+          Distance. Default: ParaView's default for a volume, the input bounds' diagonal / the
+          cube root of its number of cells. 0: the bounds' diagonal / 500.
         </Documentation>
       </DoubleVectorProperty>
 

@@ -100,6 +100,7 @@ foreach (ranks 1 2)
 endforeach ()
 hvr_plugin_test(TestPvbatchOrbit TestPvbatchOrbit.py --pvbatch ${HVR_PVBATCH})
 hvr_plugin_test(TestPvbatchPieces TestPvbatchPieces.py --pvbatch ${HVR_PVBATCH})
+hvr_plugin_test(TestPvbatchDefaults TestPvbatchDefaults.py --pvbatch ${HVR_PVBATCH})
 hvr_plugin_test(TestClientServer TestClientServer.py --pvserver ${HVR_PVSERVER}
   --pvpython ${HVR_PVPYTHON} --ranks 2)
 # HVR Volume with opaque geometry on pvserver's 2 ranks equals builtin; both render under Xvfb.

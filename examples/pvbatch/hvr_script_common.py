@@ -42,6 +42,10 @@ def make_parser(description):
                    help="opacity preset (%s) with the array's ParaView colour map, or a "
                         "ParaView colour-map preset JSON file loaded into the array's colour "
                         "map and opacity function" % ", ".join(OPACITY_PRESETS))
+    p.add_argument("--unit-distance", type=float,
+                   help="opacity unit distance (default: ParaView's Scalar Opacity Unit "
+                        "Distance for the input, its bounds' diagonal / the cube root of its "
+                        "number of cells; 0: the bounds' diagonal / 500, hvr-render's default)")
     p.add_argument("--colormap", default="Cool to Warm",
                    help="ParaView preset name for the array's colour map (default Cool to Warm)")
     p.add_argument("--no-redistribute", action="store_true",
@@ -138,6 +142,8 @@ def make_renderer(source, args):
     renderer.SmallCellThreshold = args.threshold
     renderer.ImageSize = parse_size(args.size)
     renderer.SamplesPerRay = args.samples_per_ray
+    if args.unit_distance is not None:
+        renderer.OpacityUnitDistance = args.unit_distance
     colors, opacity = hvr_paraview.UseArrayTransferFunction(renderer)
     low, high = colors.RGBPoints[0], colors.RGBPoints[-4]
     if args.tf in OPACITY_PRESETS:

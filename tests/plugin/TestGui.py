@@ -44,7 +44,9 @@ def main():
     for name in record["renders"]:
         case = dict(input=os.path.join(args.data_dir, "disk_out_ref.ex2"), array="Temp", mode="hybrid", size=(120, 90),
                     samples_per_ray=250, tf=os.path.join(args.workdir, name + ".json"))
-        expected, _ = hvrtest.cli_reference(args, case, name + "_cli", ["--camera", camera])
+        # The filter's unit distance is ParaView's default for the data (its BoundsDomain).
+        expected, _ = hvrtest.cli_reference(args, case, name + "_cli", [
+            "--camera", camera, "--unit-distance", "%.17g" % record["unit_distance"]])
         images[name] = hvrtest.read_raw(os.path.join(args.workdir, name + ".raw"), case["size"])
         hvrtest.assert_same_image(images[name], expected,
                                   "paraview GUI, %s transfer function" % name)

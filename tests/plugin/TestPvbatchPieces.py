@@ -31,9 +31,7 @@ def main():
     p = hvrtest.parser(__doc__)
     p.add_argument("--pvbatch", required=True)
     args = hvrtest.setup(p.parse_args())
-    script = os.path.join(args.workdir, "wavelet.py")
-    with open(script, "w") as f:
-        f.write(SCRIPT)
+    script = hvrtest.write_script(args, "wavelet.py", SCRIPT)
     images, counts = {}, {}
     for ranks in (1, 2, 3):
         raw = os.path.join(args.workdir, "wavelet%d.raw" % ranks)

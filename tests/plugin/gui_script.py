@@ -6,12 +6,15 @@
 # edits the opacity function and renders again, and shows the image in the view for a
 # screenshot. It writes the images, the transfer functions (ParaView's export) and the camera
 # for TestGui.py to compare with hvr-render.
-import json
 import os
+import sys
 
 from paraview.simple import *
 
-workdir = os.environ["HVR_GUI_WORKDIR"]
+sys.path.insert(0, os.environ["HVR_GUI_SCRIPTS"])
+import gui_common  # noqa: E402
+
+workdir = gui_common.WORKDIR
 
 
 def main():
@@ -36,7 +39,7 @@ def main():
     renderer.ImageSize = [120, 90]
     record = {"camera": list(renderer.CameraPosition) + list(renderer.CameraFocalPoint) +
               list(renderer.CameraViewUp) + [renderer.CameraViewAngle], "renders": [],
-              "progress": []}
+              "progress": [], "unit_distance": renderer.OpacityUnitDistance}
     # What ParaView's progress bar listens to.
     algorithm = renderer.GetClientSideObject()
     algorithm.AddObserver("ProgressEvent",
@@ -70,14 +73,7 @@ def main():
     ResetCamera(view)
     Render(view)
     SaveScreenshot(os.path.join(workdir, "screenshot.png"), view, ImageResolution=[400, 300])
-    with open(os.path.join(workdir, "gui.json"), "w") as f:
-        json.dump(record, f)
+    return record
 
 
-# The GUI's Python shell swallows exceptions; the driver reads this file instead.
-try:
-    main()
-except Exception:
-    import traceback
-    with open(os.path.join(workdir, "gui_error.txt"), "w") as f:
-        f.write(traceback.format_exc())
+gui_common.run(main, "gui.json")

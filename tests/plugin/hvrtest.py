@@ -94,10 +94,13 @@ def run_failing(command, env, timeout=300):
 
 
 def settings_options(s):
-    """The options hvr-render and examples/pvbatch/hvr_render.py share."""
+    """The options hvr-render and examples/pvbatch/hvr_render.py share. The unit distance is
+    given to both (default 0, hvr-render's automatic), since the filter's default in ParaView
+    is ParaView's."""
     options = ["--input", s["input"], "--array", s["array"], "--mode", s["mode"],
                "--size", "%dx%d" % tuple(s["size"]), "--samples-per-ray",
-               str(s["samples_per_ray"]), "--tf", s["tf"]]
+               str(s["samples_per_ray"]), "--tf", s["tf"],
+               "--unit-distance", "%.17g" % s.get("unit_distance", 0)]
     if "threshold" in s:
         options += ["--threshold", str(s["threshold"])]
     return options
@@ -175,7 +178,9 @@ def run_gui_script(args, name):
     env = environment(args)
     env["HVR_GUI_WORKDIR"] = args.workdir
     env["HVR_GUI_INPUT"] = os.path.join(args.data_dir, "disk_out_ref.ex2")
-    script = os.path.join(os.path.dirname(os.path.abspath(__file__)), name)
+    # Where the scripts find gui_common.py.
+    env["HVR_GUI_SCRIPTS"] = os.path.dirname(os.path.abspath(__file__))
+    script = os.path.join(env["HVR_GUI_SCRIPTS"], name)
     run(under_xvfb(args, env, [args.paraview, "--script=" + script, "--exit"]), env)
     error = os.path.join(args.workdir, "gui_error.txt")
     if os.path.exists(error):
@@ -188,6 +193,14 @@ def under_xvfb(args, env, command):
     env.pop("LD_PRELOAD", None)
     return [args.xvfb_run, "-a", "-s", "-screen 0 1280x1024x24", "env",
             "LD_PRELOAD=" + args.xmlfix] + command
+
+
+def write_script(args, name, text):
+    """Writes a pvbatch script of the test into its work folder; returns its path."""
+    path = os.path.join(args.workdir, name)
+    with open(path, "w") as f:
+        f.write(text)
+    return path
 
 
 def free_port():

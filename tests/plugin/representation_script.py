@@ -7,12 +7,15 @@
 # opacity function through its proxy, then a slab of constant colour and opacity cut by an
 # opaque plane, with and without the volume. It writes the screenshots, the transfer
 # functions (ParaView's export), the cameras and the unit distances for TestRepresentation.py.
-import json
 import os
+import sys
 
 from paraview.simple import *
 
-workdir = os.environ["HVR_GUI_WORKDIR"]
+sys.path.insert(0, os.environ["HVR_GUI_SCRIPTS"])
+import gui_common  # noqa: E402
+
+workdir = gui_common.WORKDIR
 SIZE = [200, 150]
 
 
@@ -100,14 +103,7 @@ def main():
     Hide(slab, view)
     Render(view)
     shot(view, "plane")
-    with open(os.path.join(workdir, "representation.json"), "w") as f:
-        json.dump(record, f)
+    return record
 
 
-# The GUI's Python shell swallows exceptions; the driver reads this file instead.
-try:
-    main()
-except Exception:
-    import traceback
-    with open(os.path.join(workdir, "gui_error.txt"), "w") as f:
-        traceback.print_exc(file=f)
+gui_common.run(main, "representation.json")
