@@ -8,6 +8,7 @@ After ``LoadPlugin(...)``, ``import hvr_paraview`` gives:
 - ``UseArrayTransferFunction(renderer, array=None)``: the array's ParaView colour map and
   opacity function into the filter, ranged to the data;
 - ``FetchImage(renderer)``: the rendered vtkImageData from rank 0, on the client;
+- ``ShowImage(renderer, view=None)``: the image in a render view, as its colours;
 - ``TimingTable(image)``, ``FormatTimingTable(table)``, ``WriteTimings(table, path, **info)``;
 - ``SavePNG(image, path)``, ``SaveRaw(image, path)``.
 """
@@ -72,6 +73,22 @@ def FetchImage(renderer):
         raise RuntimeError("the Hybrid Volume Renderer produced no image; its error message "
                            "is above (or in the Output Messages window)")
     return servermanager.Fetch(renderer, 0)
+
+
+def ShowImage(renderer, view=None):
+    """Shows the filter's image in the render view as its colours: a Slice of its RGBA with Map
+    Scalars off (ParaView 5.11 has no hint by which a filter turns it off for its output), the
+    view in 2D, looking at the image. Returns the display."""
+    view = view or simple.GetActiveViewOrCreate("RenderView")
+    display = simple.Show(renderer, view)
+    simple.ColorBy(display, ("POINTS", "RGBA"))
+    display.MapScalars = 0
+    view.InteractionMode = "2D"
+    view.CameraPosition = [0, 0, 1]
+    view.CameraFocalPoint = [0, 0, 0]
+    view.CameraViewUp = [0, 1, 0]
+    simple.ResetCamera(view)
+    return display
 
 
 def TimingTable(image):

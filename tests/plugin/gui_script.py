@@ -64,13 +64,7 @@ def main():
     Hide(reader, view)
     # The image over opaque black, for the screenshot (the default background is transparent).
     renderer.Background = [0, 0, 0, 1]
-    display = Show(renderer, view)
-    display.MapScalars = 0
-    view.InteractionMode = "2D"
-    view.CameraPosition = [0, 0, 1]
-    view.CameraFocalPoint = [0, 0, 0]
-    view.CameraViewUp = [0, 1, 0]
-    ResetCamera(view)
+    hvr_paraview.ShowImage(renderer, view)
     Render(view)
     SaveScreenshot(os.path.join(workdir, "screenshot.png"), view, ImageResolution=[400, 300])
     return record
