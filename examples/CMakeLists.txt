@@ -46,6 +46,9 @@ vtk_module_autoinit(TARGETS hvr-reference MODULES VTK::IOImage VTK::IOXML VTK::I
 add_executable(hvr-bench-core hvr-bench-core.cxx)
 target_link_libraries(hvr-bench-core PRIVATE hvrInput)
 target_compile_definitions(hvr-bench-core PRIVATE HVR_DATA_DIR="${HVR_DATA_DIR}")
+# Its breakdown runs the sampling worklets itself, built as the renderer builds them
+# (worklets/CMakeLists.txt), so that it times the same code.
+set_source_files_properties(hvr-bench-core.cxx PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")
 
 add_executable(hvr-bench-threshold hvr-bench-threshold.cxx)
 target_link_libraries(hvr-bench-threshold PRIVATE hvrInput VTK::ParallelMPI MPI::MPI_CXX)

@@ -37,6 +37,22 @@ struct BuildPartialComposites
   /// Appends the partial composites of the tile's local pixel `local` to out.
   void operator()(int local, std::vector<PartialComposite>& out) const
   {
+    this->Build<Step::All>(local, out);
+  }
+
+  /// How far Build goes, for hvr-bench-core's breakdown of the time on the same samples (the
+  /// renderer builds them all): the runs alone (one partial composite a run, colour zero), the
+  /// runs and the transfer-function lookups (colour the sum of the looked-up values), or all.
+  enum class Step
+  {
+    Runs,
+    Lookup,
+    All
+  };
+
+  template <Step Upto>
+  void Build(int local, std::vector<PartialComposite>& out) const
+  {
     const int first = this->Buffer.First[local];
     const int last = this->Buffer.Last[local];
     if (last < first)
@@ -71,12 +87,28 @@ struct BuildPartialComposites
       // The running sum is kept in double, so its rounding does not grow with the run's length.
       double exponent = 0.0;
       float transmittance = 1.f;
+      if (Upto == Step::Runs)
+      {
+        out.push_back({ 0.f, 0.f, 0.f, 0.f, l.GlobalIndex(pixel, start), l.GlobalIndex(pixel, k - 1) });
+        continue;
+      }
       for (int chunk = start; chunk <= end && exponent >= -40.0; chunk += Chunk)
       {
         // Below 2^-40 the rest of the run adds nothing in float precision.
         const int n = end - chunk + 1 < Chunk ? end - chunk + 1 : Chunk;
         float cr[Chunk], cg[Chunk], cb[Chunk], power[Chunk];
         this->Table.LookupRun(column + chunk, n, cr, cg, cb, power);
+        if (Upto == Step::Lookup)
+        {
+          for (int j = 0; j < n; ++j)
+          {
+            r += cr[j];
+            g += cg[j];
+            b += cb[j];
+            transmittance += power[j];
+          }
+          continue;
+        }
         for (int j = 0; j < n; ++j)
         {
           exponent += double(power[j] * distanceRatio);

@@ -99,6 +99,16 @@ struct SampleCells
   /// footprint). Returns the number of samples written.
   std::uint64_t operator()(std::size_t tet, int x0, int x1, int y0, int y1) const
   {
+    return this->Sample<true>(tet, x0, x1, y0, y1);
+  }
+
+  /// operator() with Interpolate true. With Interpolate false it does the lattice search alone
+  /// (the ray-interval bounds, the depth index ranges and the ownership tests) and writes no
+  /// value but the First and Last of each pixel, so that hvr-bench-core can time the search and
+  /// the interpolation apart on the same cells; the renderer never uses it.
+  template <bool Interpolate>
+  std::uint64_t Sample(std::size_t tet, int x0, int x1, int y0, int y1) const
+  {
     const SampleLattice& l = this->Lattice;
     Vec3 v[4], g[4];
     float f[4];
@@ -171,7 +181,8 @@ struct SampleCells
         for (; k <= k1 && !(l.Depth(k) > inner0); ++k)
           if (this->Owns(v, a, b, l.Depth(k), d))
           {
-            column[k] = float(fa + l.Depth(k) * fb);
+            if (Interpolate)
+              column[k] = float(fa + l.Depth(k) * fb);
             first = std::min(first, k);
             last = k;
             ++written;
@@ -192,8 +203,11 @@ struct SampleCells
             ++stop;
         }
         const double near = l.Near, step = l.Step;
-        for (; k < stop; ++k)
-          column[k] = float(fa + (near + (k + 0.5) * step) * fb);
+        if (Interpolate)
+          for (; k < stop; ++k)
+            column[k] = float(fa + (near + (k + 0.5) * step) * fb);
+        else
+          k = stop > k ? stop : k;
         if (k > middle)
         {
           first = std::min(first, middle);
@@ -203,7 +217,8 @@ struct SampleCells
         for (; k <= k1; ++k)
           if (this->Owns(v, a, b, l.Depth(k), d))
           {
-            column[k] = float(fa + l.Depth(k) * fb);
+            if (Interpolate)
+              column[k] = float(fa + l.Depth(k) * fb);
             first = std::min(first, k);
             last = k;
             ++written;
