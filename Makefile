@@ -8,7 +8,7 @@ RANKS ?= 2
 MPIEXEC = mpiexec --oversubscribe $(if $(filter 0,$(shell id -u)),--allow-run-as-root,)
 
 .PHONY: all deps configure build demo test bench-core bench-mpi bench-threshold \
-  bench-scale bench-accuracy bench-insitu study test-sanitize clean
+  bench-scale bench-accuracy bench-effects bench-insitu study test-sanitize clean
 
 all: build
 
@@ -58,6 +58,9 @@ bench-threshold: build
 
 bench-scale: build
 	/usr/bin/python3 scripts/bench-scale.py --build $(BUILD) --output bench-scale.json
+
+bench-effects: build
+	/usr/bin/python3 scripts/bench-effects.py --build $(BUILD) --output bench-effects.json
 
 bench-accuracy: build
 	/usr/bin/python3 scripts/bench-accuracy.py --build $(BUILD) --output bench-accuracy.json

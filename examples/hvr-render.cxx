@@ -61,6 +61,11 @@ order ray casting. With no --input it renders the built-in MRI head as tetrahedr
   --integration I       sampled | exact (default sampled). exact integrates the light through
                         every tetrahedron a ray crosses exactly: no sampling error, whatever
                         --samples-per-ray says (docs/accuracy.md compares error and time)
+  --early-termination on|off
+                        early ray termination (default off): a ray stops once it is opaque
+                        (opacity past 1 - 1e-4), so opaque data renders faster; the image
+                        changes by at most 1e-4 of full scale (under 1/255). The time it
+                        takes is EarlyRayTerminationSeconds in the table
   --size WxH            image size (default 512x512)
   --camera C            zoom-out | mid-zoom | zoom-in | inside (default mid-zoom), or
                         px,py,pz,fx,fy,fz,ux,uy,uz[,angle]

@@ -53,6 +53,16 @@ inline std::vector<double> Numbers(const std::string& text, const std::string& o
   return values;
 }
 
+/// on or off.
+inline bool OnOff(const std::string& text, const std::string& option)
+{
+  if (text == "on")
+    return true;
+  if (text == "off")
+    return false;
+  throw std::runtime_error(option + " takes on or off, not '" + text + "'");
+}
+
 /// WxH, both at least 1.
 inline void Size(const std::string& text, const std::string& option, int& width, int& height)
 {

@@ -55,6 +55,8 @@ RenderOptions ParseRenderOptions(int argc, char* argv[], const ExtraOption& extr
       o.SamplesPerRay = commandline::Integer(value(), a);
     else if (a == "--integration")
       o.Integration = value();
+    else if (a == "--early-termination")
+      o.EarlyRayTermination = commandline::OnOff(value(), a);
     else if (a == "--size")
       commandline::Size(value(), a, o.Width, o.Height);
     else if (a == "--camera")
@@ -111,6 +113,7 @@ void Configure(vtkHybridVolumeRenderer* filter, const RenderOptions& o)
   filter->SetSmallCellThreshold(o.Threshold);
   filter->SetSamplesPerRay(o.SamplesPerRay);
   filter->SetIntegrationMode(int(ParseIntegrationMode(o.Integration)));
+  filter->SetEarlyRayTermination(o.EarlyRayTermination);
   filter->SetImageSize(o.Width, o.Height);
   if (o.Camera.find(',') != std::string::npos)
   {

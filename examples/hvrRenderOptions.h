@@ -24,6 +24,7 @@ struct RenderOptions
   double Threshold = 0, UnitDistance = 0; ///< Threshold 0: automatic
   double MemoryLimit = 0;                 ///< megabytes a rank may use; 0: the available memory
   double Background[4] = { 0, 0, 0, 1 };
+  bool EarlyRayTermination = false; ///< --early-termination on|off
   bool Quiet = false, Help = false;
 };
 

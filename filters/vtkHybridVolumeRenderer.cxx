@@ -391,6 +391,8 @@ int vtkHybridVolumeRenderer::RequestData(
     hvr::RenderMode(this->Mode), hvr::RequestedSmallCellThreshold(this->SmallCellThreshold));
   const float background[4] = { float(this->Background[0]), float(this->Background[1]),
     float(this->Background[2]), float(this->Background[3]) };
+  hvr::Effects effects;
+  effects.EarlyRayTermination = this->EarlyRayTermination;
   std::vector<hvr::RankFigures> all;
   hvr::Image image;
   try
@@ -400,7 +402,7 @@ int vtkHybridVolumeRenderer::RequestData(
         if (std::this_thread::get_id() == mainThread)
           this->UpdateProgress(f);
       },
-      cellMemory, hvr::IntegrationMode(this->IntegrationMode));
+      cellMemory, hvr::IntegrationMode(this->IntegrationMode), effects);
   }
   catch (const std::exception& e)
   {
@@ -519,6 +521,7 @@ void vtkHybridVolumeRenderer::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "SmallCellThreshold: " << this->SmallCellThreshold << "\n";
   os << indent << "SamplesPerRay: " << this->SamplesPerRay << "\n";
   os << indent << "IntegrationMode: " << this->IntegrationMode << "\n";
+  os << indent << "EarlyRayTermination: " << this->EarlyRayTermination << "\n";
   os << indent << "ImageSize: " << this->ImageSize[0] << " " << this->ImageSize[1] << "\n";
   os << indent << "CameraMode: " << this->CameraMode << "\n";
   os << indent << "CameraPosition: " << this->CameraPosition[0] << " " << this->CameraPosition[1]

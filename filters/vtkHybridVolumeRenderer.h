@@ -111,6 +111,15 @@ public:
   ///@}
 
   ///@{
+  /// Early ray termination: a ray stops once the opacity along it passes 1 - 1e-4, so opaque
+  /// data costs less. The image then differs from the full one by at most 1e-4 in each channel
+  /// (hvr/SampleCells.h). Applies to the sampled integration mode. Default off.
+  vtkSetMacro(EarlyRayTermination, bool);
+  vtkGetMacro(EarlyRayTermination, bool);
+  vtkBooleanMacro(EarlyRayTermination, bool);
+  ///@}
+
+  ///@{
   /// Output image size in pixels. Default 512 x 512.
   vtkSetVector2Macro(ImageSize, int);
   vtkGetVector2Macro(ImageSize, int);
@@ -263,6 +272,7 @@ protected:
   double SmallCellThreshold = 0.0;
   int SamplesPerRay = 1000;
   int IntegrationMode = INTEGRATION_SAMPLED;
+  bool EarlyRayTermination = false;
   int ImageSize[2] = { 512, 512 };
   int CameraMode = CAMERA_MID_ZOOM;
   double CameraPosition[3] = { 0, 0, 1 };

@@ -100,6 +100,17 @@
         </Documentation>
       </IntVectorProperty>
 
+      <IntVectorProperty name="EarlyRayTermination" command="SetEarlyRayTermination"
+                         number_of_elements="1" default_values="0">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          Stops each ray once the opacity along it passes 1 - 1e-4, so opaque data renders
+          faster (the nearly-opaque preset several times faster than the almost-transparent
+          one). The image changes by at most 1e-4 of full scale in each channel, below one level
+          of an 8-bit image. Applies to the Sampled integration mode. Off by default.
+        </Documentation>
+      </IntVectorProperty>
+
       <IntVectorProperty name="ImageSize" command="SetImageSize" number_of_elements="2"
                          default_values="512 512">
         <IntRangeDomain name="range" min="1 1" />

@@ -45,6 +45,8 @@ std::map<std::string, std::function<Values(vtkHybridVolumeRenderer*)>> Getters()
     { "SetSmallCellThreshold", [](F* f) { return Values{ f->GetSmallCellThreshold() }; } },
     { "SetSamplesPerRay", [](F* f) { return Values{ double(f->GetSamplesPerRay()) }; } },
     { "SetIntegrationMode", [](F* f) { return Values{ double(f->GetIntegrationMode()) }; } },
+    { "SetEarlyRayTermination",
+      [](F* f) { return Values{ double(f->GetEarlyRayTermination()) }; } },
     { "SetImageSize",
       [](F* f) { return Values{ double(f->GetImageSize()[0]), double(f->GetImageSize()[1]) }; } },
     { "SetCameraMode", [](F* f) { return Values{ double(f->GetCameraMode()) }; } },

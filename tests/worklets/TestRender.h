@@ -53,11 +53,11 @@ inline TransferFunction Constant(double minimum, double maximum, double opacity,
 
 /// The pipeline on ranks virtual ranks, the tetrahedra dealt out round robin (every rank's cells
 /// scattered over the whole mesh); samples receives the total sample (exact mode: segment)
-/// count.
+/// count. effects: the effects the render calls for.
 inline Image RenderOnRanks(const TetMeshData& data, const SampleLattice& lattice,
   const TransferFunctionTable& table, double threshold, IntegrationMode integration,
   double* samples = nullptr, device::DeviceAdapter device = device::DeviceAdapter::Tbb,
-  int ranks = 1)
+  int ranks = 1, const Effects& effects = Effects())
 {
   std::vector<TetMeshData> shares(ranks);
   for (int r = 0; r < ranks; ++r)
@@ -75,7 +75,7 @@ inline Image RenderOnRanks(const TetMeshData& data, const SampleLattice& lattice
   std::vector<RankFigures> figures;
   const float transparent[4] = { 0, 0, 0, 0 };
   const Image image = hvr::Render(virtualRanks, device::Invoker(device), views, lattice, table,
-    threshold, transparent, figures, nullptr, 0, integration);
+    threshold, transparent, figures, nullptr, 0, integration, effects);
   if (samples)
   {
     *samples = 0;

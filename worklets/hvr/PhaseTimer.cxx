@@ -8,7 +8,8 @@ namespace hvr
 {
 
 const char* const RankFigures::Names[RankFigures::Count] = { "AssessSeconds",
-  "ObjectOrderSamplingSeconds", "PartialCompositeSeconds", "ExchangeSeconds",
+  "ObjectOrderSamplingSeconds", "PartialCompositeSeconds", "EarlyRayTerminationSeconds",
+  "ExchangeSeconds",
   "ImageOrderSamplingSeconds", "CompositingSeconds", "GatherSeconds", "TotalSeconds",
   "SmallCells", "LargeCells", "CulledCells", "ReceivedCells", "LargeCellsSent", "Samples",
   "PartialCompositesProduced", "PartialCompositesSent", "PartialCompositesReceived", "BytesSent",

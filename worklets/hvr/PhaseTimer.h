@@ -30,6 +30,7 @@ struct RankFigures
     AssessSeconds,
     ObjectOrderSamplingSeconds,
     PartialCompositeSeconds,
+    EarlyRayTerminationSeconds, ///< ordering cells and following opacity (0 with it off)
     ExchangeSeconds,
     ImageOrderSamplingSeconds,
     CompositingSeconds,

@@ -69,14 +69,15 @@ void ListCells(const device::Invoker& invoker, double threshold, bool chosen, Ra
 /// partial composites are keyed on (the ExactKeyLattice in exact mode, else lattice).
 void SampleReceivedCells(const device::Invoker& invoker, const SampleLattice& lattice,
   const SampleLattice& keys, const TransferFunctionTable& table, const PixelWindow& tile,
-  IntegrationMode integration, RankWork& work)
+  IntegrationMode integration, const Effects& effects, RankWork& work)
 {
   const TetMesh received = work.ReceivedCells.View();
   const CellAssessment assessment = AssessAllCells(
     invoker, received, lattice, table, 1.0, integration == IntegrationMode::Exact);
   const std::vector<PartialComposite> partials =
     SampleCellsInWindow(invoker, received, assessment.Select(invoker, CellClass::Large),
-      assessment.Footprints.data(), keys, table, tile, work.ImageOrder, nullptr, integration);
+      assessment.Footprints.data(), keys, table, tile, work.ImageOrder, nullptr, integration,
+      effects);
   work.Partials.insert(work.Partials.end(), partials.begin(), partials.end());
   work.ReceivedCells = TetMeshData();
 }
@@ -123,6 +124,10 @@ void RecordFigures(const std::vector<RankWork>& work, PhaseTimer& timer)
       w.ObjectOrder.PartialCompositeSeconds);
     timer.Move(int(i), F::ImageOrderSamplingSeconds, F::PartialCompositeSeconds,
       w.ImageOrder.PartialCompositeSeconds);
+    timer.Move(int(i), F::ObjectOrderSamplingSeconds, F::EarlyRayTerminationSeconds,
+      w.ObjectOrder.EarlyRayTerminationSeconds);
+    timer.Move(int(i), F::ImageOrderSamplingSeconds, F::EarlyRayTerminationSeconds,
+      w.ImageOrder.EarlyRayTerminationSeconds);
     f.Values[F::Samples] = double(w.ObjectOrder.Samples + w.ImageOrder.Samples);
     f.Values[F::PartialCompositesProduced] =
       double(w.ObjectOrder.PartialComposites + w.ImageOrder.PartialComposites);
@@ -144,7 +149,7 @@ void RecordFigures(const std::vector<RankWork>& work, PhaseTimer& timer)
 Image Render(Ranks& ranks, const device::Invoker& invoker, const std::vector<TetMesh>& meshes,
   const SampleLattice& lattice, const TransferFunctionTable& table, double threshold,
   const float background[4], std::vector<RankFigures>& figures, const ProgressCallback& progress,
-  double cellMemoryBytes, IntegrationMode integration)
+  double cellMemoryBytes, IntegrationMode integration, const Effects& effects)
 {
   // The exact mode keys its partial composites on a finer lattice (IntegrateCells.h) and
   // assesses cells on the requested one, so the hybrid threshold keeps its meaning.
@@ -179,13 +184,13 @@ Image Render(Ranks& ranks, const device::Invoker& invoker, const std::vector<Tet
   timer.ForEachRank(F::ObjectOrderSamplingSeconds, 0.45, [&](int i) {
     work[i].Partials = SampleCellsInWindow(invoker, meshes[i], work[i].Small,
       work[i].Assessment.Footprints.data(), keys, table, image, work[i].ObjectOrder, nullptr,
-      integration);
+      integration, effects);
     std::vector<std::uint32_t>().swap(work[i].Small);
   });
   ExchangePartialsAndLargeCells(ranks, timer, tiling, keys, meshes, work);
   timer.ForEachRank(F::ImageOrderSamplingSeconds, 0.9, [&](int i) {
     SampleReceivedCells(
-      invoker, lattice, keys, table, tiling.Tile(ranks.Rank(i)), integration, work[i]);
+      invoker, lattice, keys, table, tiling.Tile(ranks.Rank(i)), integration, effects, work[i]);
   });
   std::vector<std::vector<float>> tiles(work.size());
   timer.ForEachRank(F::CompositingSeconds, 0.95, [&](int i) {

@@ -57,10 +57,11 @@ double EffectiveThreshold(RenderMode mode, double threshold);
 /// cellMemoryBytes > 0, a rank whose partial composites and large cells are estimated (from the
 /// assessed footprints) above it fails before sampling. integration: sampled at the lattice's
 /// planes, or exact per cell (IntegrateCells.h; the figures' Samples then count ray segments).
+/// effects: the effects the frame calls for (SampleCells.h), all off by default.
 Image Render(Ranks& ranks, const device::Invoker& invoker, const std::vector<TetMesh>& meshes,
   const SampleLattice& lattice, const TransferFunctionTable& table, double threshold,
   const float background[4], std::vector<RankFigures>& figures,
   const ProgressCallback& progress = nullptr, double cellMemoryBytes = 0,
-  IntegrationMode integration = IntegrationMode::Sampled);
+  IntegrationMode integration = IntegrationMode::Sampled, const Effects& effects = Effects());
 
 } // namespace hvr

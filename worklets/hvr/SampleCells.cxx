@@ -6,6 +6,7 @@
 #include "Error.h"
 #include "IntegrateCells.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <mutex>
@@ -32,7 +33,7 @@ TileSampleBuffer& ThreadBuffer()
 struct TileTimes
 {
   std::uint64_t Samples = 0;
-  double Sampling = 0, Partials = 0;
+  double Sampling = 0, Partials = 0, Termination = 0;
 };
 
 // The hot loop of every pass: sample one tile's cells, then build its partial composites. Built
@@ -68,6 +69,198 @@ TileTimes SampleTile(const TetMesh& mesh, const std::uint32_t* cells, std::size_
   return times;
 }
 
+/// The transfer function table's entry below a scalar, as its lookup finds it
+/// (TransferFunctionTable::LookupRun) up to rounding.
+int TableEntry(const TransferFunctionTable& table, float value)
+{
+  const double t = table.ExactPosition(value);
+  constexpr int last = TransferFunctionTable::TableSize - 2;
+  return t > 0.0 ? (t < double(last) ? int(t) : last) : 0;
+}
+
+/// For each entry i of the table, the larger (the less opaque) log2(1 - opacity) of entries i
+/// and i + 1: what a sample between them has at least, since the lookup interpolates between
+/// them. Early ray termination follows the rays with it, so its transmittance is never below
+/// the true one, and it costs one read a sample rather than a lookup.
+std::vector<float> LeastOpacity(const TransferFunctionTable& table)
+{
+  std::vector<float> least(TransferFunctionTable::TableSize - 1);
+  for (std::size_t i = 0; i < least.size(); ++i)
+    least[i] = std::max(table.Entry(int(i))[3], table.Entry(int(i) + 1)[3]);
+  return least;
+}
+
+/// The view depth of a tetrahedron's nearest vertex: no sample it owns lies nearer (but for the
+/// rounding tolerance of SampleCells, a hair).
+double NearestDepth(const TetMesh& mesh, std::uint32_t tet, const SampleLattice& lattice)
+{
+  const std::int64_t* c = mesh.Connectivity + 4 * std::size_t(tet);
+  double nearest = HUGE_VAL;
+  for (int i = 0; i < 4; ++i)
+    nearest = std::min(nearest, Dot(mesh.Point(c[i]) - lattice.Eye, lattice.Forward));
+  return nearest;
+}
+
+/// Early ray termination within one tile (Effects::EarlyRayTermination). The tile's cells are
+/// sampled front to back by their nearest depth, in slabs. After a slab, every sample in front of
+/// the next cell's nearest depth that this tile's cells own is in the buffer, so each pixel's
+/// transmittance over them is known up to that depth; a pixel whose transmittance has dropped
+/// below TerminationTransmittance stops there. A cell is then skipped when every pixel of its
+/// footprint in the tile stopped in front of it, and the samples behind a pixel's stop are
+/// dropped before the partial composites are built.
+///
+/// The bound: along a ray, the transmittance of all cells (every rank's, every pass's) in front
+/// of a depth is at most that of this tile's cells in front of it. The dropped samples all lie
+/// behind the nearest stop d of the passes that sample the pixel, so the terminated and the full
+/// image agree on everything in front of d, and behind d each adds at most T(d) <= 1e-4 to a
+/// channel (colours and the background at most 1): the two differ by at most 1e-4 a channel.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+__attribute__((target_clones("avx2", "default"), flatten))
+#endif
+TileTimes TerminatedSampleTile(const TetMesh& mesh, const std::uint32_t* cells,
+  std::size_t count, const CellFootprint* footprints, const SampleLattice& lattice,
+  const TransferFunctionTable& table, const float* leastOpacity, const PixelWindow& tile,
+  TileSampleBuffer& buffer, std::vector<PartialComposite>& out)
+{
+  TileTimes times;
+  const int spr = lattice.SamplesPerRay;
+  buffer.Prepare(TileSize * TileSize, spr);
+  const Clock::time_point t0 = Clock::now();
+  double termination = 0;
+
+  // The cells front to back by the depth of their nearest vertex.
+  std::vector<std::pair<double, std::uint32_t>> order(count);
+  for (std::size_t p = 0; p < count; ++p)
+    order[p] = { NearestDepth(mesh, cells[p], lattice), cells[p] };
+  std::sort(order.begin(), order.end());
+
+  // Each pixel's stop (the first depth index it no longer needs; spr while it runs on), how far
+  // its samples have been followed, the log2 of its transmittance so far, and the distance
+  // ratio of its samples' opacity (as BuildPartialComposites computes it).
+  const int width = tile.Width(), pixels = width * tile.Height();
+  std::int32_t stop[TileSize * TileSize];
+  int followed[TileSize * TileSize];
+  double exponent[TileSize * TileSize];
+  float distanceRatio[TileSize * TileSize];
+  for (int local = 0; local < pixels; ++local)
+  {
+    stop[local] = spr;
+    followed[local] = 0;
+    exponent[local] = 0.0;
+    const int x = tile.X0 + local % width, y = tile.Y0 + local / width;
+    const double ratio =
+      lattice.Step * Length(lattice.RayDirection(x, y)) / table.GetUnitDistance();
+    distanceRatio[local] = float(ratio < 1e30 ? ratio : 1e30);
+  }
+  const double limit = std::log2(TerminationTransmittance);
+  int running = pixels;   // pixels that have not stopped
+  int nearestStop = spr;  // the smallest stop of the tile
+
+  const Clock::time_point t1 = Clock::now();
+  termination += Seconds(t0, t1);
+  worklet::SampleCells sample(mesh, lattice, tile, buffer);
+  sample.Stops = stop;
+  // Slabs of a few dozen cells: following the rays after each costs a pass over the tile's
+  // pixels, small against sampling that many cells.
+  const std::size_t slab = std::max<std::size_t>(64, count / 32);
+  std::size_t p = 0;
+  while (p < count && running > 0)
+  {
+    const Clock::time_point s0 = Clock::now();
+    for (const std::size_t end = std::min(count, p + slab); p < end; ++p)
+    {
+      const std::uint32_t cell = order[p].second;
+      const CellFootprint& f = footprints[cell];
+      // One index in front of the nearest depth, against the sampling's rounding tolerance.
+      const int front = lattice.LastSampleBefore(order[p].first);
+      if (front < nearestStop)
+      {
+        times.Samples += sample(cell, f.X0, f.X1, f.Y0, f.Y1);
+        continue;
+      }
+      // Sample only the box of the footprint's pixels that have not stopped in front of the
+      // cell (and skip the cell when there are none).
+      const int x0 = std::max(f.X0, tile.X0), x1 = std::min(f.X1, tile.X1 - 1);
+      const int y0 = std::max(f.Y0, tile.Y0), y1 = std::min(f.Y1, tile.Y1 - 1);
+      int bx0 = x1 + 1, bx1 = x0 - 1, by0 = y1 + 1, by1 = y0 - 1;
+      for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x)
+          if (stop[(y - tile.Y0) * width + (x - tile.X0)] > front)
+          {
+            bx0 = std::min(bx0, x);
+            bx1 = std::max(bx1, x);
+            by0 = std::min(by0, y);
+            by1 = std::max(by1, y);
+          }
+      if (bx0 <= bx1)
+        times.Samples += sample(cell, bx0, bx1, by0, by1);
+    }
+    const Clock::time_point s1 = Clock::now();
+    times.Sampling += Seconds(s0, s1);
+
+    // With no cell left there is nothing more to skip.
+    if (p == count)
+      break;
+    // Every sample in front of the next cell's nearest depth is in the buffer (one index of
+    // margin, again): follow each running pixel's transmittance up to there.
+    const int complete = lattice.LastSampleBefore(order[p].first) - 1;
+    for (int local = 0; local < pixels; ++local)
+    {
+      if (stop[local] < spr)
+        continue;
+      const float* column = &buffer.Values[std::size_t(local) * spr];
+      int k = std::max(followed[local], buffer.First[local]);
+      const int last = std::min(complete, int(buffer.Last[local]));
+      double e = exponent[local];
+      const double ratio = distanceRatio[local];
+      for (; k <= last; ++k)
+      {
+        const float value = column[k];
+        if (value != value)
+          continue; // no sample here (NaN)
+        e += ratio * leastOpacity[TableEntry(table, value)];
+        if (e < limit)
+        {
+          stop[local] = k + 1;
+          --running;
+          nearestStop = std::min(nearestStop, stop[local]);
+          break;
+        }
+      }
+      exponent[local] = e;
+      followed[local] = std::max(followed[local], complete + 1);
+    }
+    termination += Seconds(s1, Clock::now());
+  }
+
+  // Drop the samples behind each pixel's stop; the buffer stays clean outside [First, Last].
+  const Clock::time_point t2 = Clock::now();
+  for (int local = 0; local < pixels; ++local)
+  {
+    if (stop[local] > buffer.Last[local])
+      continue;
+    float* column = &buffer.Values[std::size_t(local) * spr];
+    const int from = std::max(stop[local], int(buffer.First[local]));
+    std::fill(column + from, column + buffer.Last[local] + 1,
+      std::numeric_limits<float>::quiet_NaN());
+    buffer.Last[local] = stop[local] - 1;
+    if (buffer.Last[local] < buffer.First[local])
+    {
+      buffer.First[local] = std::numeric_limits<std::int32_t>::max();
+      buffer.Last[local] = -1;
+    }
+  }
+  const Clock::time_point t3 = Clock::now();
+  termination += Seconds(t2, t3);
+  const worklet::BuildPartialComposites build(lattice, table, tile, buffer);
+  for (int local = 0; local < pixels; ++local)
+    build(local, out);
+  buffer.Clear(pixels);
+  times.Partials = Seconds(t3, Clock::now());
+  times.Termination = termination;
+  return times;
+}
+
 // The exact mode's counterpart of SampleTile: one partial composite a cell-pixel segment, no
 // sample buffer.
 TileTimes IntegrateTile(const TetMesh& mesh, const std::uint32_t* cells, std::size_t count,
@@ -99,7 +292,8 @@ IntegrationMode ParseIntegrationMode(const std::string& name)
 std::vector<PartialComposite> SampleCellsInWindow(const device::Invoker& invoker,
   const TetMesh& mesh, const std::vector<std::uint32_t>& cells, const CellFootprint* footprints,
   const SampleLattice& lattice, const TransferFunctionTable& table, const PixelWindow& window,
-  SamplingCounters& counters, const ProgressCallback& progress, IntegrationMode integration)
+  SamplingCounters& counters, const ProgressCallback& progress, IntegrationMode integration,
+  const Effects& effects)
 {
   if (window.Empty() || cells.empty())
     return {};
@@ -157,11 +351,15 @@ std::vector<PartialComposite> SampleCellsInWindow(const device::Invoker& invoker
       occupied.push_back(std::uint32_t(t));
   std::vector<std::size_t>().swap(tileCounts);
 
+  const std::vector<float> leastOpacity =
+    effects.EarlyRayTermination ? LeastOpacity(table) : std::vector<float>();
+
   // Sample and build partial composites one tile at a time, each in its thread's buffer.
   const std::size_t work = occupied.size();
   std::vector<std::vector<PartialComposite>> tilePartials(work);
   std::vector<std::uint64_t> tileSamples(work, 0);
-  std::vector<double> tileSamplingTime(work, 0), tilePartialTime(work, 0);
+  std::vector<double> tileSamplingTime(work, 0), tilePartialTime(work, 0),
+    tileTerminationTime(work, 0);
   std::atomic<std::size_t> done{ 0 };
   std::mutex progressMutex;
   invoker(work, [&](std::size_t b) {
@@ -174,11 +372,16 @@ std::vector<PartialComposite> SampleCellsInWindow(const device::Invoker& invoker
     const TileTimes times = integration == IntegrationMode::Exact
       ? IntegrateTile(mesh, cellOfPair.data() + tileStart[t], tileStart[t + 1] - tileStart[t],
           footprints, lattice, table, tile, tilePartials[b])
+      : effects.EarlyRayTermination
+      ? TerminatedSampleTile(mesh, cellOfPair.data() + tileStart[t],
+          tileStart[t + 1] - tileStart[t], footprints, lattice, table, leastOpacity.data(), tile,
+          ThreadBuffer(), tilePartials[b])
       : SampleTile(mesh, cellOfPair.data() + tileStart[t], tileStart[t + 1] - tileStart[t],
           footprints, lattice, table, tile, ThreadBuffer(), tilePartials[b]);
     tileSamples[b] = times.Samples;
     tileSamplingTime[b] = times.Sampling;
     tilePartialTime[b] = times.Partials;
+    tileTerminationTime[b] = times.Termination;
     const std::size_t finished = ++done;
     if (progress && (finished % 64 == 0 || finished == work))
     {
@@ -197,19 +400,21 @@ std::vector<PartialComposite> SampleCellsInWindow(const device::Invoker& invoker
     std::vector<PartialComposite>().swap(tilePartials[b]);
   }, 1);
 
-  double sampling = 0, building = 0;
+  double sampling = 0, building = 0, terminating = 0;
   for (std::size_t b = 0; b < work; ++b)
   {
     counters.Samples += tileSamples[b];
     sampling += tileSamplingTime[b];
     building += tilePartialTime[b];
+    terminating += tileTerminationTime[b];
   }
   counters.PartialComposites += partials.size();
-  // The two steps interleave tile by tile; split the pass's wall time by their thread time.
+  // The steps interleave tile by tile; split the pass's wall time by their thread time.
   const double wall = Seconds(begin, Clock::now());
-  const double busy = sampling + building;
+  const double busy = sampling + building + terminating;
   counters.SamplingSeconds += busy > 0 ? wall * sampling / busy : wall;
   counters.PartialCompositeSeconds += busy > 0 ? wall * building / busy : 0;
+  counters.EarlyRayTerminationSeconds += busy > 0 ? wall * terminating / busy : 0;
   return partials;
 }
 

@@ -165,6 +165,9 @@ struct SampleCells
         const double fa = a[0] * f[0] + a[1] * f[1] + a[2] * f[2] + a[3] * f[3];
         const double fb = b[0] * f[0] + b[1] * f[1] + b[2] * f[2] + b[3] * f[3];
         const int local = (y - this->Tile.Y0) * tileWidth + (x - this->Tile.X0);
+        // Early ray termination: nothing from the pixel's stop on.
+        if (this->Stops && this->Stops[local] <= k1)
+          k1 = this->Stops[local] - 1;
         float* column = &this->Buffer.Values[std::size_t(local) * spr];
         int first = std::numeric_limits<int>::max(), last = -1;
         int k = k0;
@@ -253,6 +256,9 @@ struct SampleCells
   const SampleLattice& Lattice;
   PixelWindow Tile;
   TileSampleBuffer& Buffer;
+  /// Early ray termination (SampleCells.cxx): for each pixel of the tile, the first depth index
+  /// no longer sampled. Null: every ray runs to its last sample.
+  const std::int32_t* Stops = nullptr;
 };
 
 } // namespace worklet
@@ -275,7 +281,25 @@ struct SamplingCounters
   std::uint64_t PartialComposites = 0;
   double SamplingSeconds = 0;         ///< wall time of the pass spent sampling cells
   double PartialCompositeSeconds = 0; ///< wall time of the pass spent building partials
+  /// wall time of the pass spent on early ray termination: ordering the cells and following the
+  /// opacity along the rays (0 with it off)
+  double EarlyRayTerminationSeconds = 0;
 };
+
+/// The effects a render may call for. Both are off by default, and a pass with both off runs
+/// the very code it ran before they existed.
+struct Effects
+{
+  /// Early ray termination: once the opacity a pass has accumulated along a ray passes
+  /// 1 - TerminationTransmittance, the pass skips its samples behind that point. Every rank's
+  /// cells together are at least as opaque as one pass's own, so the light that is lost is at
+  /// most TerminationTransmittance of the pixel's colour and opacity.
+  bool EarlyRayTermination = false;
+};
+
+/// Early ray termination stops a ray where the transmittance of the cells already sampled drops
+/// below this (the opacity passes 1 - 1e-4).
+constexpr double TerminationTransmittance = 1e-4;
 
 /// Side of the square image tiles a thread samples at a time. The tile's sample buffer, the only
 /// memory a pass needs beyond its cell lists and its output, is TileSize^2 x SamplesPerRay floats
@@ -297,11 +321,12 @@ IntegrationMode ParseIntegrationMode(const std::string& name);
 /// partial composites (SampleCells then BuildPartialComposites, one tile at a time).
 /// footprints is indexed by tetrahedron id. With IntegrationMode::Exact the cells are integrated
 /// exactly instead (IntegrateCells.h, one partial composite a segment, counted in Samples),
-/// lattice is then the ExactKeyLattice.
+/// lattice is then the ExactKeyLattice. effects: the effects the render calls for (early ray
+/// termination applies to the sampled mode, tile by tile: SampleCells.cxx).
 std::vector<PartialComposite> SampleCellsInWindow(const device::Invoker& invoker,
   const TetMesh& mesh, const std::vector<std::uint32_t>& cells, const CellFootprint* footprints,
   const SampleLattice& lattice, const TransferFunctionTable& table, const PixelWindow& window,
   SamplingCounters& counters, const ProgressCallback& progress = nullptr,
-  IntegrationMode integration = IntegrationMode::Sampled);
+  IntegrationMode integration = IntegrationMode::Sampled, const Effects& effects = Effects());
 
 } // namespace hvr

@@ -1,0 +1,126 @@
+#!/usr/bin/python3
+# SPDX-FileCopyrightText: HVR developers
+# SPDX-License-Identifier: BSD-3-Clause
+"""make bench-effects: what early ray termination costs and saves, in one run.
+
+The built-in head at each --size, with the almost-transparent and the nearly-opaque opacity
+presets, early ray termination off and on, renders interleaved so that a neighbour's load falls on
+all alike; each figure is the median of --repeats. It prints and writes (--output, JSON):
+- TotalSeconds, Samples and EarlyRayTerminationSeconds from hvr-render --timings;
+- the nearly-opaque render's speed-up over the almost-transparent one, termination on;
+- the largest difference termination makes to the image, in float and in 8-bit levels
+  (hvraccuracy.read_rgba; the bound is 1e-4 of full scale a channel);
+- with --baseline BIN (another build's hvr-render, which has no termination), whether that
+  build's image is bit-identical to this one's with termination off, and the ratio of their
+  times: the cost of the option when it is off.
+Not a test: it asserts nothing, it measures."""
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import hvraccuracy  # noqa: E402
+
+PRESETS = ["almost-transparent", "nearly-opaque"]
+
+
+def render(binary, size, preset, termination, work, tag):
+    raw = os.path.join(work, tag + ".raw")
+    timings = os.path.join(work, tag + ".json")
+    command = [binary, "--tf", preset, "--size", "%dx%d" % (size, size), "--quiet",
+               "--output", os.path.join(work, tag + ".png"), "--output-raw", raw,
+               "--timings", timings]
+    if termination is not None:
+        command += ["--early-termination", termination]
+    subprocess.run(command, check=True, stdout=subprocess.DEVNULL)
+    with open(timings) as f:
+        figures = json.load(f)["per_rank"]
+    return raw, {k: figures[k][0] for k in ("TotalSeconds", "Samples",
+                                           "EarlyRayTerminationSeconds") if k in figures}
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--build", default="build")
+    parser.add_argument("--baseline", help="another build's hvr-render, to compare with off")
+    parser.add_argument("--sizes", default="512")
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--output", default="bench-effects.json")
+    args = parser.parse_args()
+    binary = os.path.join(args.build, "bin", "hvr-render")
+    results = []
+    with tempfile.TemporaryDirectory() as work:
+        for size in [int(s) for s in args.sizes.split(",")]:
+            runs = {}
+            images = {}
+            variants = [(p, t, binary) for p in PRESETS for t in ("off", "on")]
+            if args.baseline:
+                variants += [(p, "baseline", args.baseline) for p in PRESETS]
+            for repeat in range(args.repeats):
+                for preset, termination, program in variants:
+                    tag = "%d-%s-%s-%d" % (size, preset, termination, repeat)
+                    raw, figures = render(program, size, preset,
+                                          None if termination == "baseline" else termination,
+                                          work, tag)
+                    runs.setdefault((preset, termination), []).append(figures)
+                    images[(preset, termination)] = hvraccuracy.read_rgba(raw, size, size)
+            for preset, termination, _ in variants:
+                r = runs[(preset, termination)]
+                entry = {"size": size, "preset": preset, "termination": termination,
+                         "total_seconds": statistics.median(f["TotalSeconds"] for f in r),
+                         "samples": r[0]["Samples"],
+                         "termination_seconds": statistics.median(
+                             f.get("EarlyRayTerminationSeconds", 0.0) for f in r)}
+                off = images[(preset, "off")]
+                image = images[(preset, termination)]
+                entry["max_difference_to_off"] = float(np.abs(image - off).max())
+                entry["max_difference_to_off_8bit"] = int(np.abs(
+                    np.round(np.clip(image, 0, 1) * 255) - np.round(np.clip(off, 0, 1) * 255)).max())
+                entry["bit_identical_to_off"] = bool(np.array_equal(image, off))
+                results.append(entry)
+    print("%5s %-19s %-11s %9s %12s %11s %12s %6s %9s" % (
+        "size", "preset", "termination", "seconds", "samples", "termination", "max |diff|",
+        "8-bit", "identical"))
+    for e in results:
+        print("%5d %-19s %-11s %9.3f %12.0f %11.3f %12.2e %6d %9s" % (
+            e["size"], e["preset"], e["termination"], e["total_seconds"], e["samples"],
+            e["termination_seconds"], e["max_difference_to_off"],
+            e["max_difference_to_off_8bit"], "yes" if e["bit_identical_to_off"] else "no"))
+    summary = []
+    for size in sorted({e["size"] for e in results}):
+        t = {(e["preset"], e["termination"]): e["total_seconds"] for e in results
+             if e["size"] == size}
+        line = {"size": size,
+                "opaque_speedup_over_transparent_on":
+                    t[("almost-transparent", "on")] / t[("nearly-opaque", "on")],
+                "opaque_speedup_over_transparent_off":
+                    t[("almost-transparent", "off")] / t[("nearly-opaque", "on")],
+                "transparent_cost_on_over_off":
+                    t[("almost-transparent", "on")] / t[("almost-transparent", "off")]}
+        if args.baseline:
+            line["off_over_baseline"] = {
+                p: t[(p, "off")] / t[(p, "baseline")] for p in PRESETS}
+        summary.append(line)
+        print("%d^2: nearly-opaque with termination is %.2fx faster than almost-transparent "
+              "with it (%.2fx than without); on almost-transparent, termination costs %.3fx"
+              % (size, line["opaque_speedup_over_transparent_on"],
+                 line["opaque_speedup_over_transparent_off"],
+                 line["transparent_cost_on_over_off"]))
+        if args.baseline:
+            print("%d^2: off / baseline time: %s" % (size, ", ".join(
+                "%s %.3f" % (p, v) for p, v in line["off_over_baseline"].items())))
+    with open(args.output, "w") as f:
+        json.dump({"runs": results, "summary": summary,
+                   "command": " ".join(sys.argv)}, f, indent=1)
+    print("wrote %s" % args.output)
+
+
+if __name__ == "__main__":
+    main()
