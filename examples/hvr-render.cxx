@@ -70,6 +70,11 @@ order ray casting. With no --input it renders the built-in MRI head as tetrahedr
                         is below 0.02/255); --samples-per-ray is then not used. The pilots add
                         to the time; --timings gives the estimate, the samples chosen and the
                         pilots' time (docs/accuracy.md)
+  --early-termination on|off
+                        early ray termination (default off): a ray stops once it is opaque
+                        (opacity past 1 - 1e-4), so opaque data renders faster; the image
+                        changes by at most 1e-4 of full scale (under 1/255). The time it
+                        takes is EarlyRayTerminationSeconds in the table
   --size WxH            image size (default 512x512)
   --camera C            zoom-out | mid-zoom | zoom-in | inside (default mid-zoom), or
                         px,py,pz,fx,fy,fz,ux,uy,uz[,angle]

@@ -75,6 +75,16 @@ inline double Fraction(const std::string& text, const std::string& option)
   return number(text.substr(0, slash)) / denominator;
 }
 
+/// on or off.
+inline bool OnOff(const std::string& text, const std::string& option)
+{
+  if (text == "on")
+    return true;
+  if (text == "off")
+    return false;
+  throw std::runtime_error(option + " takes on or off, not '" + text + "'");
+}
+
 /// WxH, both at least 1.
 inline void Size(const std::string& text, const std::string& option, int& width, int& height)
 {

@@ -57,6 +57,8 @@ RenderOptions ParseRenderOptions(int argc, char* argv[], const ExtraOption& extr
       o.Integration = value();
     else if (a == "--error")
       o.ErrorTarget = commandline::Fraction(value(), a);
+    else if (a == "--early-termination")
+      o.EarlyRayTermination = commandline::OnOff(value(), a);
     else if (a == "--size")
       commandline::Size(value(), a, o.Width, o.Height);
     else if (a == "--camera")
@@ -125,6 +127,7 @@ void Configure(vtkHybridVolumeRenderer* filter, const RenderOptions& o)
     throw Error("--error chooses the samples per ray of the sampled integration, and "
                 "--integration exact has no sampling error; give one of them");
   filter->SetErrorTarget(o.ErrorTarget);
+  filter->SetEarlyRayTermination(o.EarlyRayTermination);
   filter->SetImageSize(o.Width, o.Height);
   if (o.Camera.find(',') != std::string::npos)
   {

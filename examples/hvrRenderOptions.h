@@ -25,6 +25,7 @@ struct RenderOptions
   double ErrorTarget = 0; ///< RMSE in colour units (1/255: one 8-bit step); 0: SamplesPerRay
   double MemoryLimit = 0;                 ///< megabytes a rank may use; 0: the available memory
   double Background[4] = { 0, 0, 0, 1 };
+  bool EarlyRayTermination = false; ///< --early-termination on|off
   bool Quiet = false, Help = false;
 };
 

@@ -46,6 +46,8 @@ std::map<std::string, std::function<Values(vtkHybridVolumeRenderer*)>> Getters()
     { "SetSamplesPerRay", [](F* f) { return Values{ double(f->GetSamplesPerRay()) }; } },
     { "SetIntegrationMode", [](F* f) { return Values{ double(f->GetIntegrationMode()) }; } },
     { "SetErrorTarget", [](F* f) { return Values{ f->GetErrorTarget() }; } },
+    { "SetEarlyRayTermination",
+      [](F* f) { return Values{ double(f->GetEarlyRayTermination()) }; } },
     { "SetImageSize",
       [](F* f) { return Values{ double(f->GetImageSize()[0]), double(f->GetImageSize()[1]) }; } },
     { "SetCameraMode", [](F* f) { return Values{ double(f->GetCameraMode()) }; } },
