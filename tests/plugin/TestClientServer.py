@@ -8,6 +8,7 @@ every rank, gives the same screenshot as builtin (client_server_scene.py). The s
 stopped whatever happens."""
 
 import os
+import shlex
 import signal
 import subprocess
 import time
@@ -83,9 +84,18 @@ def representation(args):
         return read_png(png), hvrtest.read_timings(record)
 
     builtin, _ = shot("builtin")
-    # The server's ranks render on an X display of their own.
+    # Each of the server's ranks renders on an X display of its own (ranks sharing one display
+    # lost their connection to it now and then).
     server_env = dict(env)
-    wrap = lambda command: hvrtest.under_xvfb(args, server_env, command)
+    server_env.pop("LD_PRELOAD", None)
+    first = hvrtest.free_display(args.ranks)
+
+    def wrap(command):
+        mpiexec, pvserver = command[:-2], command[-2:]
+        rank_command = "exec %s -n $((%d + OMPI_COMM_WORLD_RANK)) -s '-screen 0 1280x1024x24' " \
+            "env LD_PRELOAD=%s %s" % (args.xvfb_run, first, args.xmlfix,
+                                      " ".join(shlex.quote(c) for c in pvserver))
+        return mpiexec + ["sh", "-c", rank_command]
     server, port = start_server(args, server_env, wrap)
     try:
         remote, record = shot("client", ["--server", "localhost:%d" % port])

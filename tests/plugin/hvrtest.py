@@ -187,11 +187,23 @@ def run_gui_script(args, name):
         raise AssertionError("the GUI script failed:\n" + open(error).read())
 
 
+def free_display(count=1):
+    """The first of count consecutive display numbers no X server holds. xvfb-run -a tries :99
+    first in every process, so two started at once can pick the same one; starting from a
+    number of this process's own makes that unlikely."""
+    start = 100 + os.getpid() % 800
+    for n in list(range(start, 1000 - count)) + list(range(100, start)):
+        if not any(os.path.exists("/tmp/.X%d-lock" % m) or os.path.exists("/tmp/.X11-unix/X%d" % m)
+                   for m in range(n, n + count)):
+            return n
+    raise RuntimeError("no free X display numbers between 100 and 999")
+
+
 def under_xvfb(args, env, command):
     """command under xvfb-run, on a display of its own. The expat fix is preloaded into command
     alone: the X server must not get it, so it leaves env."""
     env.pop("LD_PRELOAD", None)
-    return [args.xvfb_run, "-a", "-s", "-screen 0 1280x1024x24", "env",
+    return [args.xvfb_run, "-n", str(free_display()), "-s", "-screen 0 1280x1024x24", "env",
             "LD_PRELOAD=" + args.xmlfix] + command
 
 
