@@ -268,8 +268,9 @@ def write_doc(study, path, images_dir, prefix, command):
                "the real kernels with one thread, and its compute is the process CPU time of "
                "that phase. The paper's 256 nodes of 12 cores are %d ranks, %d a node "
                "(`--ranks-per-node`)." % (n, model["ranks_per_node"]))
-    out.append("- **Network.** The exchange and the gather are priced from every message the "
-               "virtual ranks sent (bytes, source, destination): latency %.2g s a message, "
+    out.append("- **Network.** The exchange is priced from every message the virtual ranks "
+               "sent (bytes, source, destination), the gather from each step of its binomial "
+               "tree: latency %.2g s a message, "
                "%.3g B/s for one rank's traffic, %.3g B/s through a node's interface, %.3g B/s "
                "between ranks of one node. Source: %s." % (
                    model["latency"], model["link_bandwidth"], model["injection_bandwidth"],
