@@ -19,7 +19,6 @@ that over the time at the default, 1000 samples per ray.
 Writes the table to stdout (and as markdown with --markdown), the figures to bench-accuracy.json,
 and the plot and the difference images to --images."""
 
-import argparse
 import json
 import os
 import shlex
@@ -309,11 +308,8 @@ def table(results, markdown):
 
 
 def main():
-    here = os.path.dirname(os.path.abspath(__file__))
-    root = os.path.dirname(here)
-    p = argparse.ArgumentParser(description=__doc__,
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--build", default=os.path.join(root, "build"))
+    root = hvraccuracy.SOURCE_ROOT
+    p = hvraccuracy.benchmark_parser(__doc__)
     p.add_argument("--data-dir", help="default: HVR_DATA_DIR of the build's CMakeCache.txt")
     p.add_argument("--size", default="256x256")
     p.add_argument("--threads", type=int, default=0, help="0: all cores")

@@ -37,7 +37,6 @@ skipped above --zsweep-limit tetrahedra: it takes 12 to 18 s a render on 0.1 M t
 Writes the table to stdout and to --markdown, the figures to bench-peers.json and one strip of
 images per data set to --images (peers-<scene>.png)."""
 
-import argparse
 import json
 import math
 import os
@@ -360,11 +359,8 @@ def table(results, mappers, markdown):
 
 
 def main():
-    here = os.path.dirname(os.path.abspath(__file__))
-    root = os.path.dirname(here)
-    p = argparse.ArgumentParser(description=__doc__,
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--build", default=os.path.join(root, "build"))
+    root = hvraccuracy.SOURCE_ROOT
+    p = hvraccuracy.benchmark_parser(__doc__)
     p.add_argument("--data-dir", help="default: HVR_DATA_DIR of the build's CMakeCache.txt")
     p.add_argument("--graded", help="the graded mesh (default: graded-cylinder.vtu in the data "
                    "folder, made by scripts/graded-mesh.py)")
@@ -404,7 +400,7 @@ def main():
     args.reference = os.path.join(bin_dir, "hvr-reference")
     args.tetrahedra = os.path.join(bin_dir, "hvr-tetrahedra")
     args.xmlfix = os.path.join(args.build, "lib", "libhvrXMLReparseFix.so")
-    args.paraview_script = os.path.join(here, "bench_peers_paraview.py")
+    args.paraview_script = os.path.join(root, "scripts", "bench_peers_paraview.py")
     os.makedirs(args.images, exist_ok=True)
     start = time.monotonic()
     if args.work:

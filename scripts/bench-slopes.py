@@ -19,7 +19,6 @@ tetrahedra need about 7 GB).
 
 Writes the table to stdout, the figures to bench-slopes.json."""
 
-import argparse
 import json
 import math
 import os
@@ -28,6 +27,9 @@ import subprocess
 import sys
 import tempfile
 import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import hvraccuracy  # noqa: E402
 
 BASE = ["--mri-stride", "6", "--camera", "mid-zoom", "--tf", "middle"]
 
@@ -68,11 +70,7 @@ def slope(xs, ys):
 
 
 def main():
-    here = os.path.dirname(os.path.abspath(__file__))
-    root = os.path.dirname(here)
-    p = argparse.ArgumentParser(description=__doc__,
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--build", default=os.path.join(root, "build"))
+    p = hvraccuracy.benchmark_parser(__doc__)
     p.add_argument("--repeat", type=int, default=3)
     p.add_argument("--max-refine", type=int, default=2)
     p.add_argument("--long-seconds", type=float, default=20.0,

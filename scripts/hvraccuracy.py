@@ -9,6 +9,7 @@ units: a difference of 1 is one step of 1/255. PSNR is 20 log10(255 / RMSE). Pix
 did not integrate (NaN, from hvr-reference --pixels) are left out."""
 
 import math
+import argparse
 import os
 
 import numpy as np
@@ -42,6 +43,17 @@ def errors(image, reference):
         "psnr": 20.0 * math.log10(255.0 / rmse) if rmse > 0 else float("inf"),
         "visible_pixels": count,
     }
+
+
+SOURCE_ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def benchmark_parser(doc):
+    """The argument parser of a benchmark script: its docstring as the help, and --build
+    (default: the source tree's build folder)."""
+    p = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--build", default=os.path.join(SOURCE_ROOT, "build"))
+    return p
 
 
 def build_data_dir(build):
