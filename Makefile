@@ -34,19 +34,22 @@ test: build
 
 # The worklet, filter and MPI tests, the robustness suite and pvbatch under ASan+UBSan, in a build
 # of their own. pvbatch is not instrumented: it preloads the sanitizer runtimes for the plugin.
+# The instrumented code runs several times slower, so every test's time limit is raised.
 SANITIZE_BUILD ?= build-sanitize
+SANITIZE_TIMEOUT_SCALE ?= 5
 SANITIZE_FLAGS = -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
 SANITIZE_ENV = ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1
 test-sanitize: deps
 	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	  -DCMAKE_C_FLAGS="$(SANITIZE_FLAGS)" -DCMAKE_CXX_FLAGS="$(SANITIZE_FLAGS)" \
-	  -DCMAKE_EXE_LINKER_FLAGS="$(SANITIZE_FLAGS)" -DCMAKE_SHARED_LINKER_FLAGS="$(SANITIZE_FLAGS)"
+	  -DCMAKE_EXE_LINKER_FLAGS="$(SANITIZE_FLAGS)" -DCMAKE_SHARED_LINKER_FLAGS="$(SANITIZE_FLAGS)" \
+	  -DHVR_TEST_TIMEOUT_SCALE=$(SANITIZE_TIMEOUT_SCALE)
 	cmake --build $(SANITIZE_BUILD) -j$(JOBS)
-	cd $(SANITIZE_BUILD) && $(SANITIZE_ENV) ctest --output-on-failure -j1 \
+	cd $(SANITIZE_BUILD) && $(SANITIZE_ENV) ctest --output-on-failure -j1 --timeout 3000 \
 	  -R '^(UnitTestWorklets|UnitTestFilter|UnitTestRobustness|TestDistributed|Robustness)\.'
 	cd $(SANITIZE_BUILD) && $(SANITIZE_ENV) \
 	  LD_PRELOAD=$$(gcc -print-file-name=libasan.so):$$(gcc -print-file-name=libubsan.so) \
-	  ctest --output-on-failure -j1 -R '^TestPvbatch\.'
+	  ctest --output-on-failure -j1 --timeout 3000 -R '^TestPvbatch\.'
 
 bench-core: build
 	$(BUILD)/bin/hvr-bench-core --output bench-core.json

@@ -200,3 +200,18 @@ add_test(NAME UserGuide.EveryPythonSnippetRunsAsWritten
     --data-dir ${HVR_DATA_DIR} --pvpython ${HVR_PVPYTHON} --xvfb-run ${HVR_XVFB_RUN}
     --workdir ${CMAKE_CURRENT_BINARY_DIR}/UserGuide)
 set_tests_properties(UserGuide.EveryPythonSnippetRunsAsWritten PROPERTIES TIMEOUT 300)
+
+# Every time limit above times HVR_TEST_TIMEOUT_SCALE: the sanitizer build (make test-sanitize)
+# runs several times slower than Release, and its tests must not be cut off for that.
+set(HVR_TEST_TIMEOUT_SCALE 1 CACHE STRING
+  "Factor on every test's time limit (make test-sanitize raises it for the slower build)")
+if (NOT HVR_TEST_TIMEOUT_SCALE EQUAL 1)
+  get_property(hvr_tests DIRECTORY PROPERTY TESTS)
+  foreach (test IN LISTS hvr_tests)
+    get_test_property(${test} TIMEOUT limit)
+    if (limit)
+      math(EXPR limit "${limit} * ${HVR_TEST_TIMEOUT_SCALE}")
+      set_tests_properties(${test} PROPERTIES TIMEOUT ${limit})
+    endif ()
+  endforeach ()
+endif ()
