@@ -377,3 +377,74 @@ TEST(ThresholdModel, TheChoiceIsACandidateAndTheSameOnEveryRank)
     candidate = candidate || t1 == CandidateThreshold(j);
   EXPECT_TRUE(candidate);
 }
+
+// The memory budget is checked on bounds of what each rank sends and receives. Here every cell
+// is on rank 1 and every pixel they cover is in rank 0's tile (the left half of the image), so
+// rank 0 sends nothing and receives all.
+TEST(Memory, TheBudgetCoversWhatARankReceivesAsWellAsWhatItSends)
+{
+  using F = RankFigures;
+  const TetMeshData mesh =
+    test::MakeCubeGrid(6, -1.0, 1.0, [](double x, double y, double z) { return x + y + z; });
+  TetMeshData none;
+  none.Points = mesh.Points;
+  none.Scalars = mesh.Scalars;
+  const std::vector<TetMesh> views = { none.View(), mesh.View() };
+  const double bounds[6] = { -1, 1, -1, 1, -1, 1 };
+  const SampleLattice lattice =
+    SampleLattice::Make(test::CameraDownZ(1.2, 0.0, 6.0), 64, 48, 200, bounds);
+  const TransferFunctionTable table(Constant(-3.0, 3.0, 0.5, 1, 0.5, 0.2), -3.f, 3.f, 0.5);
+  const device::Invoker invoker(device::DeviceAdapter::Tbb);
+  auto render = [&](double threshold, double budget, std::vector<RankFigures>& figures) {
+    VirtualRanks ranks(2);
+    return hvr::Render(ranks, invoker, views, lattice, table, threshold, Transparent, figures,
+      nullptr, budget, IntegrationMode::Sampled);
+  };
+  for (const double threshold : { 1.0, Infinity })
+  {
+    SCOPED_TRACE(threshold == 1.0 ? "image order" : "object order");
+    std::vector<RankFigures> figures;
+    render(threshold, 0.0, figures);
+    ASSERT_EQ(figures.size(), 2u);
+    // The set-up: rank 0 sends nothing, rank 1 receives nothing, and rank 0 receives.
+    EXPECT_EQ(figures[0].Values[F::EstimatedBytesSent], 0.0);
+    EXPECT_EQ(figures[1].Values[F::EstimatedBytesReceived], 0.0);
+    EXPECT_GT(figures[0].Values[F::BytesReceived], 0.0);
+    for (const RankFigures& f : figures)
+    {
+      EXPECT_GE(f.Values[F::EstimatedBytesSent], f.Values[F::BytesSent]);
+      EXPECT_GE(f.Values[F::EstimatedBytesReceived], f.Values[F::BytesReceived]);
+    }
+    // Rank 0 receives what rank 1 sends, so the bound of one is the bound of the other.
+    EXPECT_EQ(figures[0].Values[F::EstimatedBytesReceived], figures[1].Values[F::EstimatedBytesSent]);
+    // A budget below what rank 1 sends, packed and in its lists, fails on both ranks.
+    const double sent = 2 * figures[1].Values[F::EstimatedBytesSent];
+    try
+    {
+      render(threshold, sent - 1, figures);
+      ADD_FAILURE() << "a budget below the bytes sent passed";
+    }
+    catch (const Error& e)
+    {
+      EXPECT_EQ(std::string(e.what()).find("ranks 0, 1 failed; rank 0: rank 0's partial "
+                                           "composites"), 0u) << e.what();
+    }
+    if (threshold == 1.0)
+    {
+      // In image order rank 0 also unpacks the cells and samples them: a budget that covers what
+      // rank 1 sends is not enough for it, and the error names it alone.
+      try
+      {
+        render(threshold, sent + 1, figures);
+        ADD_FAILURE() << "a budget below the bytes rank 0 receives and unpacks passed";
+      }
+      catch (const Error& e)
+      {
+        EXPECT_EQ(std::string(e.what()).find("rank 0: rank 0's partial composites"), 0u)
+          << e.what();
+      }
+    }
+    else
+      EXPECT_NO_THROW(render(threshold, sent + 1, figures));
+  }
+}

@@ -13,7 +13,8 @@ const char* const RankFigures::Names[RankFigures::Count] = { "AssessSeconds",
   "ImageOrderSamplingSeconds", "CompositingSeconds", "GatherSeconds", "TotalSeconds",
   "SmallCells", "LargeCells", "CulledCells", "ReceivedCells", "LargeCellsSent", "Samples",
   "PartialCompositesProduced", "PartialCompositesSent", "PartialCompositesReceived", "BytesSent",
-  "BytesReceived", "MessagesSent", "MessagesReceived", "SmallCellThreshold" };
+  "BytesReceived", "MessagesSent", "MessagesReceived", "EstimatedBytesSent",
+  "EstimatedBytesReceived", "SmallCellThreshold" };
 
 std::string RankFigures::PhaseName(int phase)
 {

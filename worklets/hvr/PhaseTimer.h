@@ -49,6 +49,10 @@ struct RankFigures
     BytesReceived,
     MessagesSent,
     MessagesReceived,
+    /// upper bounds, from the assessment, on BytesSent and on BytesReceived (counting what a
+    /// rank sends to itself); the memory budget is checked on them before anything is sampled
+    EstimatedBytesSent,
+    EstimatedBytesReceived,
     SmallCellThreshold, ///< the threshold the frame used (the same on every rank)
     Count
   };

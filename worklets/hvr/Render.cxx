@@ -13,7 +13,9 @@
 #include "SampleCells.h"
 #include "ThresholdModel.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 
@@ -82,34 +84,97 @@ void SampleReceivedCells(const device::Invoker& invoker, const SampleLattice& la
   work.ReceivedCells = TetMeshData();
 }
 
-/// Throws when one rank's partial composites (at most one for each pixel a small cell covers)
-/// and large cells (one record for each tile a large cell overlaps), packed and unpacked, are
-/// estimated above the budget: before sampling allocates them.
-void CheckCellMemory(const RankWork& w, const ImageTiling& tiling, int rank, double budget)
+/// What the exchange can move, bounded from the assessment before anything is sampled: a small
+/// cell sends at most one partial composite for each pixel of its footprint, to the owners of
+/// the tiles it overlaps, and a large cell one record to each of them, which samples it into at
+/// most one partial composite for each of its pixels there. Per tile t: Incoming[3 t] partial
+/// composites, Incoming[3 t + 1] records and Incoming[3 t + 2] image-order partial composites,
+/// summed over every rank's cells.
+struct ExchangeBound
 {
-  double partials = 0, records = 0;
-  const CellFootprint* footprints = w.Assessment.Footprints.data();
-  for (std::uint32_t cell : w.Small)
+  std::vector<double> SentPartials, SentRecords; ///< for each local rank
+  std::vector<double> Incoming;
+
+  ExchangeBound(const ImageTiling& tiling, int localRanks)
+    : SentPartials(localRanks, 0.0)
+    , SentRecords(localRanks, 0.0)
+    , Incoming(3 * std::size_t(tiling.Count()), 0.0)
   {
-    const CellFootprint& f = footprints[cell];
-    partials += double(f.X1 - f.X0 + 1) * double(f.Y1 - f.Y0 + 1);
   }
-  for (std::uint32_t cell : w.Large)
+
+  /// Adds local rank i's cells (its assessment and cell lists, phase 1).
+  void Add(int i, const RankWork& w, const ImageTiling& tiling)
   {
-    const CellFootprint& f = footprints[cell];
-    records += double(tiling.RowOf(f.Y1) - tiling.RowOf(f.Y0) + 1) *
-      double(tiling.ColumnOf(f.X1) - tiling.ColumnOf(f.X0) + 1);
+    const CellFootprint* footprints = w.Assessment.Footprints.data();
+    auto overlaps = [&](const CellFootprint& f, auto&& each) {
+      for (int r = tiling.RowOf(f.Y0); r <= tiling.RowOf(f.Y1); ++r)
+        for (int c = tiling.ColumnOf(f.X0); c <= tiling.ColumnOf(f.X1); ++c)
+        {
+          const int t = r * tiling.Columns + c;
+          const PixelWindow tile = tiling.Tile(t);
+          const double inside =
+            double(std::min(f.X1 + 1, tile.X1) - std::max(f.X0, tile.X0)) *
+            double(std::min(f.Y1 + 1, tile.Y1) - std::max(f.Y0, tile.Y0));
+          each(std::size_t(t), inside);
+        }
+    };
+    for (std::uint32_t cell : w.Small)
+    {
+      const CellFootprint& f = footprints[cell];
+      this->SentPartials[i] += double(f.X1 - f.X0 + 1) * double(f.Y1 - f.Y0 + 1);
+      overlaps(f, [&](std::size_t t, double inside) { this->Incoming[3 * t] += inside; });
+    }
+    for (std::uint32_t cell : w.Large)
+      overlaps(footprints[cell], [&](std::size_t t, double inside) {
+        this->SentRecords[i] += 1;
+        this->Incoming[3 * t + 1] += 1;
+        this->Incoming[3 * t + 2] += inside;
+      });
   }
-  const double bytes =
-    2 * (partials * sizeof(PartialComposite) + records * sizeof(LargeCellRecord));
+
+  /// Bytes local rank i sends at most, and receives at most for tile t, in messages.
+  double SentBytes(int i) const
+  {
+    return this->SentPartials[i] * sizeof(PartialComposite) +
+      this->SentRecords[i] * sizeof(LargeCellRecord);
+  }
+  double ReceivedBytes(std::size_t t) const
+  {
+    return this->Incoming[3 * t] * sizeof(PartialComposite) +
+      this->Incoming[3 * t + 1] * sizeof(LargeCellRecord);
+  }
+
+  /// What local rank i (of tile t) holds at most for the exchange: its partial composites and
+  /// large cells packed and in its lists, what it receives packed and unpacked, the received
+  /// cells as a mesh with their assessment, and their partial composites.
+  double RankBytes(int i, std::size_t t) const
+  {
+    constexpr double meshBytesPerCell = 4 * (3 * sizeof(double) + sizeof(std::int64_t) +
+      sizeof(float)) + sizeof(CellFootprint) + sizeof(CellClass) + sizeof(float);
+    return 2 * this->SentBytes(i) + 2 * this->ReceivedBytes(t) +
+      this->Incoming[3 * t + 1] * meshBytesPerCell +
+      this->Incoming[3 * t + 2] * sizeof(PartialComposite);
+  }
+};
+
+/// Throws when rank's share of the exchange (ExchangeBound::RankBytes) is estimated above the
+/// budget: before sampling allocates it.
+void CheckCellMemory(const ExchangeBound& bound, int i, std::size_t tile, int rank, double budget)
+{
+  const double bytes = bound.RankBytes(i, tile);
+  auto megabytes = [](double b) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.1f MB", b / 1048576.0);
+    return std::string(text);
+  };
   if (bytes > budget)
     throw Error("rank " + std::to_string(rank) + "'s partial composites and large cells need "
-      "about " + std::to_string(std::llround(bytes / 1048576.0)) + " MB, more than the " +
-      std::to_string(std::llround(budget / 1048576.0)) + " MB the memory limit leaves after "
-      "the image; render on more ranks, with fewer samples per ray or a smaller image, or "
-      "raise the limit (--memory-limit, MemoryLimit)");
+      "about " + megabytes(bytes) + " (at most " + megabytes(bound.SentBytes(i)) + " to send, " +
+      megabytes(bound.ReceivedBytes(tile)) + " to receive for its tile), more than the " +
+      megabytes(budget) + " the memory limit leaves after the image; render on more ranks, "
+      "with fewer samples per ray or a smaller image, or raise the limit (--memory-limit, "
+      "MemoryLimit)");
 }
-
 
 /// What each rank counted, and the split of each sampling step's time between sampling and
 /// building partial composites, into its figures.
@@ -176,10 +241,20 @@ Image Render(Ranks& ranks, const device::Invoker& invoker, const std::vector<Tet
         assessments.push_back(&w.Assessment);
       threshold = ThresholdForFrame(ranks, tiling, assessments);
     }, false);
+  // What the exchange will move, bounded from every rank's cells, and checked against the
+  // memory budget by the ranks that send it and by the one that receives it.
+  ExchangeBound bound(tiling, ranks.LocalCount());
   timer.ForEachRank(F::AssessSeconds, 0.05, [&](int i) {
     ListCells(invoker, threshold, choose, work[i], local[i]);
+    bound.Add(i, work[i], tiling);
+  });
+  timer.Together(F::AssessSeconds, 0.05, [&] { ranks.SumOverProcesses(bound.Incoming); }, false);
+  timer.ForEachRank(F::AssessSeconds, 0.05, [&](int i) {
+    const std::size_t tile = std::size_t(ranks.Rank(i));
+    local[i].Values[F::EstimatedBytesSent] = bound.SentBytes(i);
+    local[i].Values[F::EstimatedBytesReceived] = bound.ReceivedBytes(tile);
     if (cellMemoryBytes > 0)
-      CheckCellMemory(work[i], tiling, ranks.Rank(i), cellMemoryBytes);
+      CheckCellMemory(bound, i, tile, ranks.Rank(i), cellMemoryBytes);
   });
   timer.ForEachRank(F::ObjectOrderSamplingSeconds, 0.45, [&](int i) {
     work[i].Partials = SampleCellsInWindow(invoker, meshes[i], work[i].Small,
