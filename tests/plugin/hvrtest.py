@@ -200,11 +200,12 @@ def free_display(count=1):
 
 
 def under_xvfb(args, env, command):
-    """command under xvfb-run, on a display of its own. The expat fix is preloaded into command
-    alone: the X server must not get it, so it leaves env."""
-    env.pop("LD_PRELOAD", None)
+    """command under xvfb-run, on a display of its own. What env preloads (the expat fix, which
+    environment() adds, after any sanitizer runtime the caller preloads) goes to command alone:
+    the X server must not get it, so it leaves env."""
+    preload = env.pop("LD_PRELOAD", "") or args.xmlfix
     return [args.xvfb_run, "-n", str(free_display()), "-s", "-screen 0 1280x1024x24", "env",
-            "LD_PRELOAD=" + args.xmlfix] + command
+            "LD_PRELOAD=" + preload] + command
 
 
 def write_script(args, name, text):
