@@ -50,6 +50,9 @@ the paper's machine (the Cray XC30 Edison and its Aries network; the source is p
   --compute-factor F    multiplies each rank's measured compute: real ranks that run at once
                         share a node's memory system, a virtual rank runs alone (default 1;
                         make bench-scale measures it against real MPI ranks)
+  --repeats R           renders each case R times and keeps, for each rank and phase, its
+                        fastest time (default 1): a shared machine only ever adds time, and
+                        the counts must come out the same every time
   --timings FILE.json   where the results go (default hvr-scale.json)
 and the scene, as hvr-render takes it: --input, --mri-stride, --refine, --array, --camera, --tf,
 --unit-distance, --size, --samples-per-ray, --threshold, --decomposition (default contiguous:
@@ -61,6 +64,7 @@ struct ScaleOptions
   std::vector<int> Ranks = { 1, 8, 64, 256, 1024, 3072, 8192 };
   std::vector<std::string> Modes = { "object", "image", "hybrid" };
   std::vector<std::string> Cameras; ///< empty: the one of the render options
+  int Repeats = 1;
   hvr::NetworkModel Model = hvr::NetworkModel::Edison();
 };
 
@@ -130,6 +134,40 @@ std::string Json(double v)
   return text;
 }
 
+/// Folds one repeat's figures into best: for each rank and phase the repeat with the least CPU
+/// time (its wall, CPU and transfer times together). The counts must be the same in every repeat.
+void KeepFastest(const std::vector<hvr::RankFigures>& repeat, std::vector<hvr::RankFigures>& best)
+{
+  using F = hvr::RankFigures;
+  if (best.empty())
+  {
+    best = repeat;
+    return;
+  }
+  for (std::size_t r = 0; r < best.size(); ++r)
+  {
+    for (int m = F::PhaseCount; m < F::Count; ++m)
+      if (repeat[r].Values[m] != best[r].Values[m])
+        throw hvr::Error(std::string("rank ") + std::to_string(r) + "'s " + F::Names[m] +
+          " differs between two renders of the same scene (" + Json(best[r].Values[m]) +
+          " and " + Json(repeat[r].Values[m]) + "): the render is not deterministic");
+    for (int p = 0; p < F::TotalSeconds; ++p)
+      if (repeat[r].CpuSeconds[p] < best[r].CpuSeconds[p])
+      {
+        best[r].Values[p] = repeat[r].Values[p];
+        best[r].CpuSeconds[p] = repeat[r].CpuSeconds[p];
+        best[r].TransferSeconds[p] = repeat[r].TransferSeconds[p];
+      }
+    // The total is the sum of the phases kept.
+    best[r].Values[F::TotalSeconds] = best[r].CpuSeconds[F::TotalSeconds] = 0;
+    for (int p = 0; p < F::TotalSeconds; ++p)
+    {
+      best[r].Values[F::TotalSeconds] += best[r].Values[p];
+      best[r].CpuSeconds[F::TotalSeconds] += best[r].CpuSeconds[p];
+    }
+  }
+}
+
 } // namespace
 
 int main(int argc, char* argv[])
@@ -165,6 +203,8 @@ int main(int argc, char* argv[])
         for (const std::string& c : scale.Cameras)
           hvr::ParseCameraPreset(c);
       }
+      else if (a == "--repeats")
+        scale.Repeats = hvr::commandline::Integer(value(), a, 1);
       else if (a == "--ranks-per-node")
         scale.Model.RanksPerNode = hvr::commandline::Integer(value(), a, 1);
       else if (a == "--latency")
@@ -224,11 +264,16 @@ int main(int argc, char* argv[])
         filter->SetVirtualRanks(ranks);
         filter->SetMode(int(hvr::ParseRenderMode(mode)));
         const auto start = std::chrono::steady_clock::now();
-        if (!filter->GetExecutive()->Update())
-          throw hvr::Error(catcher.Message.empty() ? "rendering failed" : catcher.Message);
+        std::vector<F> figures;
+        for (int repeat = 0; repeat < scale.Repeats; ++repeat)
+        {
+          filter->Modified();
+          if (!filter->GetExecutive()->Update())
+            throw hvr::Error(catcher.Message.empty() ? "rendering failed" : catcher.Message);
+          KeepFastest(Figures(filter->GetOutput()->GetFieldData()), figures);
+        }
         const double wall =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        const std::vector<F> figures = Figures(filter->GetOutput()->GetFieldData());
         const hvr::ImageTiling tiling(options.Width, options.Height, ranks);
         std::vector<double> tileBytes(ranks);
         for (int r = 0; r < ranks; ++r)

@@ -85,12 +85,12 @@ def plan(quick):
             "scaling_size": "512x512",
             "sizes": ["256x256", "512x512", "1024x1024"], "samples": "1000",
             "ranks": [1, 8, 64, 256, 1024, 3072, 8192], "base_ranks": 3072,
-            "real_ranks": [1, 2, 4], "real_size": "512x512", "repeats": 1}
+            "real_ranks": [1, 2, 4], "real_size": "512x512", "repeats": 2}
 
 
 class Runner:
-    def __init__(self, args, work):
-        self.args, self.work = args, work
+    def __init__(self, args, work, repeats):
+        self.args, self.work, self.repeats = args, work, repeats
         self.scale = os.path.join(args.build, "bin", "hvr-scale")
         self.render = os.path.join(args.build, "bin", "hvr-render")
         self.fire = os.path.join(args.data_dir, "fire_ug.vtu")
@@ -105,7 +105,8 @@ class Runner:
         out = os.path.join(self.work, "scale-%d.json" % self.count)
         command = [self.scale] + self.options(dataset_options) + [
             "--cameras", ",".join(cameras), "--ranks", ",".join(str(r) for r in ranks),
-            "--size", size, "--samples-per-ray", samples, "--tf", tf, "--timings", out]
+            "--size", size, "--samples-per-ray", samples, "--tf", tf,
+            "--repeats", str(self.repeats), "--timings", out]
         print("  " + " ".join(command[1:]))
         sys.stdout.flush()
         subprocess.run(command, check=True, stdout=subprocess.DEVNULL)
@@ -146,7 +147,7 @@ def ratio_text(values):
 def run(args):
     p = plan(args.quick)
     work = tempfile.mkdtemp()
-    runner = Runner(args, work)
+    runner = Runner(args, work, p["repeats"])
     study = {"plan": {k: v for k, v in p.items() if k != "datasets"},
              "datasets": {name: {"options": o, "paper_role": role}
                           for name, (o, role) in p["datasets"].items()}}
@@ -266,8 +267,10 @@ def write_doc(study, path, images_dir, prefix, command):
     out.append("## How the paper's machine is modelled\n")
     out.append("- **Ranks.** A modelled rank is one core: each virtual rank runs every phase on "
                "the real kernels with one thread, and its compute is the process CPU time of "
-               "that phase. The paper's 256 nodes of 12 cores are %d ranks, %d a node "
-               "(`--ranks-per-node`)." % (n, model["ranks_per_node"]))
+               "that phase, the fastest of %d renders of the scene (`--repeats`: other work on the "
+               "machine only ever adds time). The paper's 256 nodes of 12 cores are %d ranks, "
+               "%d a node (`--ranks-per-node`)." % (
+                   study["plan"]["repeats"], n, model["ranks_per_node"]))
     out.append("- **Network.** The exchange is priced from every message the virtual ranks "
                "sent (bytes, source, destination), the gather from each step of its binomial "
                "tree: latency %.2g s a message, "
