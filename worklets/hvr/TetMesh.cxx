@@ -21,18 +21,19 @@ void TetMesh::Validate() const
   for (std::size_t i = 0; i < 4 * this->NumberOfTets; ++i)
   {
     const std::int64_t id = this->Connectivity[i];
-    const std::string tet = "tetrahedron " + std::to_string(i / 4);
+    // Named only on error: a string for each of millions of ids would cost more than the check.
+    auto tet = [i] { return "tetrahedron " + std::to_string(i / 4); };
     if (id < 0 || std::uint64_t(id) >= this->NumberOfPoints)
-      throw Error(tet + " refers to point id " + std::to_string(id) + ", but the mesh has " +
+      throw Error(tet() + " refers to point id " + std::to_string(id) + ", but the mesh has " +
         std::to_string(this->NumberOfPoints) + " points (ids 0 to " +
         std::to_string(this->NumberOfPoints - 1) + "); its connectivity is corrupt");
     const double* p = this->Points + 3 * id;
     if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
-      throw Error(tet + " uses point " + std::to_string(id) +
+      throw Error(tet() + " uses point " + std::to_string(id) +
         ", whose coordinates are not finite; fix or remove that point");
     const float s = this->CellScalars ? this->Scalars[i / 4] : this->Scalars[id];
     if (!std::isfinite(s))
-      throw Error(tet + " has a scalar that is not finite (" + std::to_string(s) +
+      throw Error(tet() + " has a scalar that is not finite (" + std::to_string(s) +
         "); replace non-finite values before rendering");
   }
 }
