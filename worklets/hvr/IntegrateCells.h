@@ -130,6 +130,10 @@ struct IntegrateCells
         }
         if (!inside || !(enter < leave))
           continue;
+        // Early ray termination: no segment that starts at or behind the pixel's stop.
+        const int local = (y - this->Tile.Y0) * this->Tile.Width() + (x - this->Tile.X0);
+        if (this->Stops && IntervalOf(enter) >= this->Stops[local])
+          continue;
         const double fa = a[0] * f[0] + a[1] * f[1] + a[2] * f[2] + a[3] * f[3];
         double fb = 0.0;
         for (int i = 0; i < 4; ++i)
@@ -335,6 +339,9 @@ struct IntegrateCells
   const TransferFunctionTable& Table;
   PixelWindow Tile;
   std::vector<PartialComposite>& Out;
+  /// Early ray termination (SampleCells.cxx): for each pixel of the tile, the first key interval
+  /// in which no segment may start. Null: every segment is integrated.
+  const std::int32_t* Stops = nullptr;
 };
 
 } // namespace worklet

@@ -101,6 +101,17 @@ double NearestDepth(const TetMesh& mesh, std::uint32_t tet, const SampleLattice&
   return nearest;
 }
 
+/// The cells front to back by the depth of their nearest vertex, with that depth.
+std::vector<std::pair<double, std::uint32_t>> FrontToBack(
+  const TetMesh& mesh, const std::uint32_t* cells, std::size_t count, const SampleLattice& lattice)
+{
+  std::vector<std::pair<double, std::uint32_t>> order(count);
+  for (std::size_t p = 0; p < count; ++p)
+    order[p] = { NearestDepth(mesh, cells[p], lattice), cells[p] };
+  std::sort(order.begin(), order.end());
+  return order;
+}
+
 /// Early ray termination within one tile (Effects::EarlyRayTermination). The tile's cells are
 /// sampled front to back by their nearest depth, in slabs. After a slab, every sample in front of
 /// the next cell's nearest depth that this tile's cells own is in the buffer, so each pixel's
@@ -128,11 +139,8 @@ TileTimes TerminatedSampleTile(const TetMesh& mesh, const std::uint32_t* cells,
   const Clock::time_point t0 = Clock::now();
   double termination = 0;
 
-  // The cells front to back by the depth of their nearest vertex.
-  std::vector<std::pair<double, std::uint32_t>> order(count);
-  for (std::size_t p = 0; p < count; ++p)
-    order[p] = { NearestDepth(mesh, cells[p], lattice), cells[p] };
-  std::sort(order.begin(), order.end());
+  const std::vector<std::pair<double, std::uint32_t>> order =
+    FrontToBack(mesh, cells, count, lattice);
 
   // Each pixel's stop (the first depth index it no longer needs; spr while it runs on), how far
   // its samples have been followed, the log2 of its transmittance so far, and the distance
@@ -278,6 +286,134 @@ TileTimes IntegrateTile(const TetMesh& mesh, const std::uint32_t* cells, std::si
   times.Sampling = Seconds(t0, Clock::now());
   return times;
 }
+/// Early ray termination in the exact mode, as TerminatedSampleTile does it in the sampled one.
+/// The tile's cells are integrated front to back by their nearest depth, in slabs. No cell yet to
+/// come has a segment that starts in front of the next cell's nearest depth (less one key
+/// interval against rounding), so after a slab the segments of each pixel that start in front of
+/// it are all known, and the product of their (1 - A) is the transmittance of this tile's cells up
+/// to there. A pixel where it has dropped below TerminationTransmittance stops at that key
+/// interval: segments that start at or behind the stop are no longer integrated, and those the
+/// tile made before are dropped. The bound is TerminatedSampleTile's: every pass keeps every
+/// segment that starts in front of the nearest stop on the ray, whose transmittance is below
+/// 1e-4, and the segments behind add at most that to a channel.
+TileTimes TerminatedIntegrateTile(const TetMesh& mesh, const std::uint32_t* cells,
+  std::size_t count, const CellFootprint* footprints, const SampleLattice& keys,
+  const TransferFunctionTable& table, const PixelWindow& tile, std::vector<PartialComposite>& out)
+{
+  TileTimes times;
+  const Clock::time_point t0 = Clock::now();
+  double termination = 0;
+  const std::vector<std::pair<double, std::uint32_t>> order =
+    FrontToBack(mesh, cells, count, keys);
+  const int spr = keys.SamplesPerRay;
+  // The key interval in front of the one holding view depth s: no segment of a cell whose nearest
+  // depth is s starts in front of it.
+  auto front = [&](double s) {
+    return FloorClamped((s - keys.Near) * keys.InverseStep, 0, spr - 1) - 1;
+  };
+
+  // Each pixel's stop (the first key interval where no segment may start; spr while it runs on)
+  // and the log2 of the transmittance of its segments counted so far.
+  const int width = tile.Width(), pixels = width * tile.Height();
+  std::int32_t stop[TileSize * TileSize];
+  double exponent[TileSize * TileSize];
+  for (int local = 0; local < pixels; ++local)
+  {
+    stop[local] = spr;
+    exponent[local] = 0.0;
+  }
+  const double limit = std::log2(TerminationTransmittance);
+  int running = pixels;  // pixels that have not stopped
+  int nearestStop = spr; // the smallest stop of the tile
+  // The segments made but not counted yet, because they start at or behind the depth up to
+  // which the rays have been followed.
+  std::vector<std::size_t> pending;
+  // Counts segment i into its pixel's transmittance if it starts in front of key interval
+  // complete; false if not.
+  auto follow = [&](std::size_t i, int complete) {
+    const std::uint32_t start = out[i].Start;
+    const std::size_t pixel = keys.PixelOf(start);
+    if (int(start - keys.GlobalIndex(pixel, 0)) >= complete)
+      return false;
+    const int x = int(pixel % std::size_t(keys.Width)), y = int(pixel / std::size_t(keys.Width));
+    exponent[(y - tile.Y0) * width + (x - tile.X0)] += std::log2(1.0 - double(out[i].A));
+    return true;
+  };
+
+  worklet::IntegrateCells integrate(mesh, keys, table, tile, out);
+  integrate.Stops = stop;
+  const std::size_t slab = std::max<std::size_t>(64, count / 32);
+  termination += Seconds(t0, Clock::now());
+  std::size_t p = 0;
+  while (p < count && running > 0)
+  {
+    const Clock::time_point s0 = Clock::now();
+    const std::size_t made = out.size();
+    for (const std::size_t end = std::min(count, p + slab); p < end; ++p)
+    {
+      const std::uint32_t cell = order[p].second;
+      const CellFootprint& f = footprints[cell];
+      const int first = front(order[p].first);
+      if (first < nearestStop)
+      {
+        times.Samples += integrate(cell, f.X0, f.X1, f.Y0, f.Y1);
+        continue;
+      }
+      // Integrate only over the box of the footprint's pixels that have not stopped in front of
+      // the cell (and skip the cell when there are none).
+      const int x0 = std::max(f.X0, tile.X0), x1 = std::min(f.X1, tile.X1 - 1);
+      const int y0 = std::max(f.Y0, tile.Y0), y1 = std::min(f.Y1, tile.Y1 - 1);
+      int bx0 = x1 + 1, bx1 = x0 - 1, by0 = y1 + 1, by1 = y0 - 1;
+      for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x)
+          if (stop[(y - tile.Y0) * width + (x - tile.X0)] > first)
+          {
+            bx0 = std::min(bx0, x);
+            bx1 = std::max(bx1, x);
+            by0 = std::min(by0, y);
+            by1 = std::max(by1, y);
+          }
+      if (bx0 <= bx1)
+        times.Samples += integrate(cell, bx0, bx1, by0, by1);
+    }
+    const Clock::time_point s1 = Clock::now();
+    times.Sampling += Seconds(s0, s1);
+    if (p == count)
+      break;
+    const int complete = front(order[p].first);
+    std::size_t kept = 0;
+    for (const std::size_t i : pending)
+      if (!follow(i, complete))
+        pending[kept++] = i;
+    pending.resize(kept);
+    for (std::size_t i = made; i < out.size(); ++i)
+      if (!follow(i, complete))
+        pending.push_back(i);
+    for (int local = 0; local < pixels; ++local)
+      if (stop[local] == spr && exponent[local] < limit)
+      {
+        stop[local] = complete;
+        --running;
+        nearestStop = std::min(nearestStop, complete);
+      }
+    termination += Seconds(s1, Clock::now());
+  }
+
+  // Drop the segments made before their pixel stopped that start at or behind its stop.
+  const Clock::time_point t2 = Clock::now();
+  if (running < pixels)
+    out.erase(std::remove_if(out.begin(), out.end(),
+                [&](const PartialComposite& segment) {
+                  const std::size_t pixel = keys.PixelOf(segment.Start);
+                  const int x = int(pixel % std::size_t(keys.Width));
+                  const int y = int(pixel / std::size_t(keys.Width));
+                  return int(segment.Start - keys.GlobalIndex(pixel, 0)) >=
+                    stop[(y - tile.Y0) * width + (x - tile.X0)];
+                }),
+      out.end());
+  times.Termination = termination + Seconds(t2, Clock::now());
+  return times;
+}
 } // namespace
 
 IntegrationMode ParseIntegrationMode(const std::string& name)
@@ -370,8 +506,13 @@ std::vector<PartialComposite> SampleCellsInWindow(const device::Invoker& invoker
     tile.X1 = std::min(tile.X0 + TileSize, window.X1);
     tile.Y1 = std::min(tile.Y0 + TileSize, window.Y1);
     const TileTimes times = integration == IntegrationMode::Exact
-      ? IntegrateTile(mesh, cellOfPair.data() + tileStart[t], tileStart[t + 1] - tileStart[t],
-          footprints, lattice, table, tile, tilePartials[b])
+      ? (effects.EarlyRayTermination
+            ? TerminatedIntegrateTile(mesh, cellOfPair.data() + tileStart[t],
+                tileStart[t + 1] - tileStart[t], footprints, lattice, table, tile,
+                tilePartials[b])
+            : IntegrateTile(mesh, cellOfPair.data() + tileStart[t],
+                tileStart[t + 1] - tileStart[t], footprints, lattice, table, tile,
+                tilePartials[b]))
       : effects.EarlyRayTermination
       ? TerminatedSampleTile(mesh, cellOfPair.data() + tileStart[t],
           tileStart[t + 1] - tileStart[t], footprints, lattice, table, leastOpacity.data(), tile,

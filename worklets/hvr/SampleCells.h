@@ -337,7 +337,7 @@ IntegrationMode ParseIntegrationMode(const std::string& name);
 /// footprints is indexed by tetrahedron id. With IntegrationMode::Exact the cells are integrated
 /// exactly instead (IntegrateCells.h, one partial composite a segment, counted in Samples),
 /// lattice is then the ExactKeyLattice. effects: the effects the render calls for (early ray
-/// termination applies to the sampled mode, tile by tile: SampleCells.cxx).
+/// termination works tile by tile, in both modes: SampleCells.cxx).
 std::vector<PartialComposite> SampleCellsInWindow(const device::Invoker& invoker,
   const TetMesh& mesh, const std::vector<std::uint32_t>& cells, const CellFootprint* footprints,
   const SampleLattice& lattice, const TransferFunctionTable& table, const PixelWindow& window,
