@@ -43,52 +43,75 @@ void ForEachOwner(const ImageTiling& tiling, const CellFootprint& f, Visit&& vis
         visit(r * tiling.Columns + c);
 }
 
-/// Every large cell, once for each rank whose tile its footprint overlaps, grouped by rank.
-std::vector<LargeCellRecord> PackLargeCells(const TetMesh& mesh, const CellAssessment& assessment,
-  const std::vector<std::uint32_t>& large, const ImageTiling& tiling,
-  std::vector<std::uint64_t>& counts)
+/// Every large cell, once for each rank whose tile its footprint overlaps, grouped by rank, in
+/// cell order within each rank. Count then fill, by blocks of cells: block b's records for rank r
+/// follow those of the blocks before it.
+std::vector<LargeCellRecord> PackLargeCells(const device::Invoker& invoker, const TetMesh& mesh,
+  const CellAssessment& assessment, const std::vector<std::uint32_t>& large,
+  const ImageTiling& tiling, std::vector<std::uint64_t>& counts)
 {
-  const device::Invoker serial(device::DeviceAdapter::Serial);
-  counts.assign(tiling.Count(), 0);
-  for (std::uint32_t cell : large)
-    ForEachOwner(tiling, assessment.Footprints[cell], [&](int rank) { ++counts[rank]; });
-  std::vector<std::uint64_t> next;
-  std::vector<LargeCellRecord> packed(serial.ExclusiveScan(counts, next));
-  for (std::uint32_t cell : large)
-  {
-    LargeCellRecord record;
-    const std::int64_t* c = mesh.Connectivity + 4 * std::size_t(cell);
-    for (int i = 0; i < 4; ++i)
-      for (int a = 0; a < 3; ++a)
-        record.Points[3 * i + a] = mesh.Points[3 * c[i] + a];
-    mesh.TetScalars(cell, record.Scalars);
-    ForEachOwner(
-      tiling, assessment.Footprints[cell], [&](int rank) { packed[next[rank]++] = record; });
-  }
+  const std::size_t ranks = std::size_t(tiling.Count());
+  // At least 2^14 cells a block, and at most 2^22 block-rank counts.
+  const std::size_t blocks = std::max<std::size_t>(1,
+    std::min((large.size() + 16383) / 16384, (std::size_t(1) << 22) / ranks));
+  const std::size_t block = (large.size() + blocks - 1) / blocks;
+  std::vector<std::uint64_t> next(blocks * ranks, 0);
+  invoker(blocks, [&](std::size_t b) {
+    std::uint64_t* count = &next[b * ranks];
+    for (std::size_t i = b * block; i < std::min(large.size(), (b + 1) * block); ++i)
+      ForEachOwner(tiling, assessment.Footprints[large[i]], [&](int rank) { ++count[rank]; });
+  }, 1);
+  counts.assign(ranks, 0);
+  std::uint64_t total = 0;
+  for (std::size_t r = 0; r < ranks; ++r)
+    for (std::size_t b = 0; b < blocks; ++b)
+    {
+      const std::uint64_t n = next[b * ranks + r];
+      next[b * ranks + r] = total;
+      total += n;
+      counts[r] += n;
+    }
+  std::vector<LargeCellRecord> packed(total);
+  invoker(blocks, [&](std::size_t b) {
+    std::uint64_t* slot = &next[b * ranks];
+    for (std::size_t i = b * block; i < std::min(large.size(), (b + 1) * block); ++i)
+    {
+      const std::uint32_t cell = large[i];
+      LargeCellRecord record;
+      const std::int64_t* c = mesh.Connectivity + 4 * std::size_t(cell);
+      for (int v = 0; v < 4; ++v)
+        for (int a = 0; a < 3; ++a)
+          record.Points[3 * v + a] = mesh.Points[3 * c[v] + a];
+      mesh.TetScalars(cell, record.Scalars);
+      ForEachOwner(
+        tiling, assessment.Footprints[cell], [&](int rank) { packed[slot[rank]++] = record; });
+    }
+  }, 1);
   return packed;
 }
 
 /// The received large cells as a mesh of their own (four points a tetrahedron).
-TetMeshData UnpackLargeCells(const std::vector<LargeCellRecord>& cells)
+TetMeshData UnpackLargeCells(
+  const device::Invoker& invoker, const std::vector<LargeCellRecord>& cells)
 {
   TetMeshData mesh;
   mesh.Points.resize(12 * cells.size());
   mesh.Scalars.resize(4 * cells.size());
   mesh.Connectivity.resize(4 * cells.size());
-  for (std::size_t t = 0; t < cells.size(); ++t)
-  {
+  invoker(cells.size(), [&](std::size_t t) {
     std::copy(cells[t].Points, cells[t].Points + 12, &mesh.Points[12 * t]);
     std::copy(cells[t].Scalars, cells[t].Scalars + 4, &mesh.Scalars[4 * t]);
     for (int i = 0; i < 4; ++i)
       mesh.Connectivity[4 * t + i] = std::int64_t(4 * t + i);
-  }
+  }, 4096);
   return mesh;
 }
 
 } // namespace
 
-void ExchangePartialsAndLargeCells(Ranks& ranks, PhaseTimer& timer, const ImageTiling& tiling,
-  const SampleLattice& lattice, const std::vector<TetMesh>& meshes, std::vector<RankWork>& work)
+void ExchangePartialsAndLargeCells(const device::Invoker& invoker, Ranks& ranks, PhaseTimer& timer,
+  const ImageTiling& tiling, const SampleLattice& lattice, const std::vector<TetMesh>& meshes,
+  std::vector<RankWork>& work)
 {
   using F = RankFigures;
   const std::size_t locals = work.size();
@@ -98,8 +121,8 @@ void ExchangePartialsAndLargeCells(Ranks& ranks, PhaseTimer& timer, const ImageT
   timer.ForEachRank(F::ExchangeSeconds, 0.5, [&](int i) {
     partials[i] = PackPartials(work[i].Partials, lattice, tiling, partialCounts[i]);
     std::vector<PartialComposite>().swap(work[i].Partials);
-    cells[i] =
-      PackLargeCells(meshes[i], work[i].Assessment, work[i].Large, tiling, cellCounts[i]);
+    cells[i] = PackLargeCells(
+      invoker, meshes[i], work[i].Assessment, work[i].Large, tiling, cellCounts[i]);
     work[i].Assessment = CellAssessment();
     std::vector<std::uint32_t>().swap(work[i].Large);
   });
@@ -115,7 +138,7 @@ void ExchangePartialsAndLargeCells(Ranks& ranks, PhaseTimer& timer, const ImageT
     cells.clear();
   });
   timer.ForEachRank(F::ExchangeSeconds, 0.55, [&](int i) {
-    work[i].ReceivedCells = UnpackLargeCells(receivedCells[i]);
+    work[i].ReceivedCells = UnpackLargeCells(invoker, receivedCells[i]);
     std::vector<LargeCellRecord>().swap(receivedCells[i]);
     work[i].PartialExchange = partialCounters[i];
     work[i].CellExchange = cellCounters[i];

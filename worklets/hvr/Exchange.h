@@ -11,6 +11,7 @@
 #include "PhaseTimer.h"
 #include "RankWork.h"
 #include "SampleLattice.h"
+#include "device/Device.h"
 
 #include <vector>
 
@@ -27,7 +28,8 @@ struct LargeCellRecord
 /// Phase 3 for every local rank: work[i].Partials becomes the partial composites every rank
 /// sent for rank i's tile, in source-rank order, and work[i].ReceivedCells the large cells
 /// that overlap it. Frees the ranks' cell assessments and cell lists.
-void ExchangePartialsAndLargeCells(Ranks& ranks, PhaseTimer& timer, const ImageTiling& tiling,
-  const SampleLattice& lattice, const std::vector<TetMesh>& meshes, std::vector<RankWork>& work);
+void ExchangePartialsAndLargeCells(const device::Invoker& invoker, Ranks& ranks, PhaseTimer& timer,
+  const ImageTiling& tiling, const SampleLattice& lattice, const std::vector<TetMesh>& meshes,
+  std::vector<RankWork>& work);
 
 } // namespace hvr

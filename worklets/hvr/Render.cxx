@@ -187,7 +187,7 @@ Image Render(Ranks& ranks, const device::Invoker& invoker, const std::vector<Tet
       integration, effects);
     std::vector<std::uint32_t>().swap(work[i].Small);
   });
-  ExchangePartialsAndLargeCells(ranks, timer, tiling, keys, meshes, work);
+  ExchangePartialsAndLargeCells(invoker, ranks, timer, tiling, keys, meshes, work);
   timer.ForEachRank(F::ImageOrderSamplingSeconds, 0.9, [&](int i) {
     SampleReceivedCells(
       invoker, lattice, keys, table, tiling.Tile(ranks.Rank(i)), integration, effects, work[i]);
