@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstring>
 #include <mutex>
 
 namespace hvr
@@ -90,31 +91,55 @@ std::vector<float> LeastOpacity(const TransferFunctionTable& table)
   return least;
 }
 
-/// The view depth of a tetrahedron's nearest vertex: no sample it owns lies nearer (but for the
-/// rounding tolerance of SampleCells, a hair).
-double NearestDepth(const TetMesh& mesh, std::uint32_t tet, const SampleLattice& lattice)
+/// The view depth of a tetrahedron's nearest vertex rounded down to a float: no sample it owns
+/// lies nearer (but for the rounding tolerance of SampleCells, a hair).
+float NearestDepth(const TetMesh& mesh, std::uint32_t tet, const SampleLattice& lattice)
 {
   const std::int64_t* c = mesh.Connectivity + 4 * std::size_t(tet);
   double nearest = HUGE_VAL;
   for (int i = 0; i < 4; ++i)
     nearest = std::min(nearest, Dot(mesh.Point(c[i]) - lattice.Eye, lattice.Forward));
-  return nearest;
+  const float down = float(nearest);
+  return double(down) > nearest ? std::nextafter(down, -HUGE_VALF) : down;
 }
 
-/// The cells front to back by the depth of their nearest vertex, with that depth.
-std::vector<std::pair<double, std::uint32_t>> FrontToBack(
-  const TetMesh& mesh, const std::uint32_t* cells, std::size_t count, const SampleLattice& lattice)
+/// The cells of a tile sampled between two followings of its rays. Following them costs a pass
+/// over the tile's pixels, small against sampling a dozen cells; smaller slabs stop rays sooner
+/// (16 cells or 1/64 of the tile's rather than 64 or 1/32: 7% fewer samples on the opaque head).
+std::size_t SlabSize(std::size_t count)
 {
-  std::vector<std::pair<double, std::uint32_t>> order(count);
-  for (std::size_t p = 0; p < count; ++p)
-    order[p] = { NearestDepth(mesh, cells[p], lattice), cells[p] };
-  std::sort(order.begin(), order.end());
-  return order;
+  return std::max<std::size_t>(16, count / 64);
 }
 
-/// Early ray termination within one tile (Effects::EarlyRayTermination). The tile's cells are
-/// sampled front to back by their nearest depth, in slabs. After a slab, every sample in front of
-/// the next cell's nearest depth that this tile's cells own is in the buffer, so each pixel's
+/// An unsigned key in the order of the float (finite) v.
+std::uint32_t SortableKey(float v)
+{
+  std::uint32_t bits;
+  std::memcpy(&bits, &v, sizeof bits);
+  return (bits & 0x80000000u) ? ~bits : (bits | 0x80000000u);
+}
+
+/// Early ray termination: the cells front to back by the depth of their nearest vertex (a stable
+/// sort, so ties keep their order), and that depth in nearest, indexed by tetrahedron id. Binned
+/// in this order, every tile's cells are front to back.
+std::vector<std::uint32_t> FrontToBack(const device::Invoker& invoker, const TetMesh& mesh,
+  const std::vector<std::uint32_t>& cells, const SampleLattice& lattice,
+  std::vector<float>& nearest)
+{
+  nearest.assign(mesh.NumberOfTets, 0.f);
+  std::vector<std::uint32_t> keys(cells.size()), ordered(cells);
+  invoker(cells.size(), [&](std::size_t i) {
+    nearest[cells[i]] = NearestDepth(mesh, cells[i], lattice);
+    keys[i] = SortableKey(nearest[cells[i]]);
+  });
+  invoker.SortByKey(keys, ordered);
+  return ordered;
+}
+
+/// Early ray termination within one tile (Effects::EarlyRayTermination). The tile's cells come
+/// front to back by their nearest depth (FrontToBack, nearest) and are sampled in slabs. After a
+/// slab, every sample in front of the next cell's nearest depth that this tile's cells own is in
+/// the buffer, so each pixel's
 /// transmittance over them is known up to that depth; a pixel whose transmittance has dropped
 /// below TerminationTransmittance stops there. A cell is then skipped when every pixel of its
 /// footprint in the tile stopped in front of it, and the samples behind a pixel's stop are
@@ -129,18 +154,15 @@ std::vector<std::pair<double, std::uint32_t>> FrontToBack(
 __attribute__((target_clones("avx2", "default"), flatten))
 #endif
 TileTimes TerminatedSampleTile(const TetMesh& mesh, const std::uint32_t* cells,
-  std::size_t count, const CellFootprint* footprints, const SampleLattice& lattice,
-  const TransferFunctionTable& table, const float* leastOpacity, const PixelWindow& tile,
-  TileSampleBuffer& buffer, std::vector<PartialComposite>& out)
+  std::size_t count, const CellFootprint* footprints, const float* nearest,
+  const SampleLattice& lattice, const TransferFunctionTable& table, const float* leastOpacity,
+  const PixelWindow& tile, TileSampleBuffer& buffer, std::vector<PartialComposite>& out)
 {
   TileTimes times;
   const int spr = lattice.SamplesPerRay;
   buffer.Prepare(TileSize * TileSize, spr);
   const Clock::time_point t0 = Clock::now();
   double termination = 0;
-
-  const std::vector<std::pair<double, std::uint32_t>> order =
-    FrontToBack(mesh, cells, count, lattice);
 
   // Each pixel's stop (the first depth index it no longer needs; spr while it runs on), how far
   // its samples have been followed, the log2 of its transmittance so far, and the distance
@@ -168,19 +190,17 @@ TileTimes TerminatedSampleTile(const TetMesh& mesh, const std::uint32_t* cells,
   termination += Seconds(t0, t1);
   worklet::SampleCells sample(mesh, lattice, tile, buffer);
   sample.Stops = stop;
-  // Slabs of a few dozen cells: following the rays after each costs a pass over the tile's
-  // pixels, small against sampling that many cells.
-  const std::size_t slab = std::max<std::size_t>(64, count / 32);
+  const std::size_t slab = SlabSize(count);
   std::size_t p = 0;
   while (p < count && running > 0)
   {
     const Clock::time_point s0 = Clock::now();
     for (const std::size_t end = std::min(count, p + slab); p < end; ++p)
     {
-      const std::uint32_t cell = order[p].second;
+      const std::uint32_t cell = cells[p];
       const CellFootprint& f = footprints[cell];
       // One index in front of the nearest depth, against the sampling's rounding tolerance.
-      const int front = lattice.LastSampleBefore(order[p].first);
+      const int front = lattice.LastSampleBefore(nearest[cell]);
       if (front < nearestStop)
       {
         times.Samples += sample(cell, f.X0, f.X1, f.Y0, f.Y1);
@@ -211,7 +231,7 @@ TileTimes TerminatedSampleTile(const TetMesh& mesh, const std::uint32_t* cells,
       break;
     // Every sample in front of the next cell's nearest depth is in the buffer (one index of
     // margin, again): follow each running pixel's transmittance up to there.
-    const int complete = lattice.LastSampleBefore(order[p].first) - 1;
+    const int complete = lattice.LastSampleBefore(nearest[cells[p]]) - 1;
     for (int local = 0; local < pixels; ++local)
     {
       if (stop[local] < spr)
@@ -297,14 +317,13 @@ TileTimes IntegrateTile(const TetMesh& mesh, const std::uint32_t* cells, std::si
 /// segment that starts in front of the nearest stop on the ray, whose transmittance is below
 /// 1e-4, and the segments behind add at most that to a channel.
 TileTimes TerminatedIntegrateTile(const TetMesh& mesh, const std::uint32_t* cells,
-  std::size_t count, const CellFootprint* footprints, const SampleLattice& keys,
+  std::size_t count, const CellFootprint* footprints, const float* nearest,
+  const SampleLattice& keys,
   const TransferFunctionTable& table, const PixelWindow& tile, std::vector<PartialComposite>& out)
 {
   TileTimes times;
   const Clock::time_point t0 = Clock::now();
   double termination = 0;
-  const std::vector<std::pair<double, std::uint32_t>> order =
-    FrontToBack(mesh, cells, count, keys);
   const int spr = keys.SamplesPerRay;
   // The key interval in front of the one holding view depth s: no segment of a cell whose nearest
   // depth is s starts in front of it.
@@ -342,7 +361,7 @@ TileTimes TerminatedIntegrateTile(const TetMesh& mesh, const std::uint32_t* cell
 
   worklet::IntegrateCells integrate(mesh, keys, table, tile, out);
   integrate.Stops = stop;
-  const std::size_t slab = std::max<std::size_t>(64, count / 32);
+  const std::size_t slab = SlabSize(count);
   termination += Seconds(t0, Clock::now());
   std::size_t p = 0;
   while (p < count && running > 0)
@@ -351,9 +370,9 @@ TileTimes TerminatedIntegrateTile(const TetMesh& mesh, const std::uint32_t* cell
     const std::size_t made = out.size();
     for (const std::size_t end = std::min(count, p + slab); p < end; ++p)
     {
-      const std::uint32_t cell = order[p].second;
+      const std::uint32_t cell = cells[p];
       const CellFootprint& f = footprints[cell];
-      const int first = front(order[p].first);
+      const int first = front(nearest[cell]);
       if (first < nearestStop)
       {
         times.Samples += integrate(cell, f.X0, f.X1, f.Y0, f.Y1);
@@ -380,7 +399,7 @@ TileTimes TerminatedIntegrateTile(const TetMesh& mesh, const std::uint32_t* cell
     times.Sampling += Seconds(s0, s1);
     if (p == count)
       break;
-    const int complete = front(order[p].first);
+    const int complete = front(nearest[cells[p]]);
     std::size_t kept = 0;
     for (const std::size_t i : pending)
       if (!follow(i, complete))
@@ -453,23 +472,32 @@ std::vector<PartialComposite> SampleCellsInWindow(const device::Invoker& invoker
     ty0 = (y0 - window.Y0) / TileSize;
     ty1 = (y1 - window.Y0) / TileSize;
   };
-  std::vector<std::uint32_t> counts(cells.size()), offsets;
-  invoker(cells.size(), [&](std::size_t i) {
+  // Early ray termination bins the cells front to back (the sort is stable, so each tile's
+  // cells stay in that order).
+  const Clock::time_point ordering = Clock::now();
+  std::vector<float> nearest;
+  const std::vector<std::uint32_t> ordered = effects.EarlyRayTermination
+    ? FrontToBack(invoker, mesh, cells, lattice, nearest)
+    : std::vector<std::uint32_t>();
+  const double orderingSeconds = Seconds(ordering, Clock::now());
+  const std::vector<std::uint32_t>& binned = effects.EarlyRayTermination ? ordered : cells;
+  std::vector<std::uint32_t> counts(binned.size()), offsets;
+  invoker(binned.size(), [&](std::size_t i) {
     int tx0, tx1, ty0, ty1;
-    tileRange(footprints[cells[i]], tx0, tx1, ty0, ty1);
+    tileRange(footprints[binned[i]], tx0, tx1, ty0, ty1);
     counts[i] = std::uint32_t(std::max(0, tx1 - tx0 + 1) * std::max(0, ty1 - ty0 + 1));
   });
   const std::size_t pairs = invoker.ExclusiveScan(counts, offsets);
   std::vector<std::uint32_t> tileOfPair(pairs), cellOfPair(pairs);
-  invoker(cells.size(), [&](std::size_t i) {
+  invoker(binned.size(), [&](std::size_t i) {
     int tx0, tx1, ty0, ty1;
-    tileRange(footprints[cells[i]], tx0, tx1, ty0, ty1);
+    tileRange(footprints[binned[i]], tx0, tx1, ty0, ty1);
     std::size_t out = offsets[i];
     for (int ty = ty0; ty <= ty1; ++ty)
       for (int tx = tx0; tx <= tx1; ++tx)
       {
         tileOfPair[out] = std::uint32_t(ty * tilesX + tx);
-        cellOfPair[out++] = cells[i];
+        cellOfPair[out++] = binned[i];
       }
   });
   invoker.SortByKey(tileOfPair, cellOfPair);
@@ -508,15 +536,15 @@ std::vector<PartialComposite> SampleCellsInWindow(const device::Invoker& invoker
     const TileTimes times = integration == IntegrationMode::Exact
       ? (effects.EarlyRayTermination
             ? TerminatedIntegrateTile(mesh, cellOfPair.data() + tileStart[t],
-                tileStart[t + 1] - tileStart[t], footprints, lattice, table, tile,
+                tileStart[t + 1] - tileStart[t], footprints, nearest.data(), lattice, table, tile,
                 tilePartials[b])
             : IntegrateTile(mesh, cellOfPair.data() + tileStart[t],
                 tileStart[t + 1] - tileStart[t], footprints, lattice, table, tile,
                 tilePartials[b]))
       : effects.EarlyRayTermination
       ? TerminatedSampleTile(mesh, cellOfPair.data() + tileStart[t],
-          tileStart[t + 1] - tileStart[t], footprints, lattice, table, leastOpacity.data(), tile,
-          ThreadBuffer(), tilePartials[b])
+          tileStart[t + 1] - tileStart[t], footprints, nearest.data(), lattice, table,
+          leastOpacity.data(), tile, ThreadBuffer(), tilePartials[b])
       : SampleTile(mesh, cellOfPair.data() + tileStart[t], tileStart[t + 1] - tileStart[t],
           footprints, lattice, table, tile, ThreadBuffer(), tilePartials[b]);
     tileSamples[b] = times.Samples;
@@ -550,12 +578,14 @@ std::vector<PartialComposite> SampleCellsInWindow(const device::Invoker& invoker
     terminating += tileTerminationTime[b];
   }
   counters.PartialComposites += partials.size();
-  // The steps interleave tile by tile; split the pass's wall time by their thread time.
-  const double wall = Seconds(begin, Clock::now());
+  // The steps interleave tile by tile; split the pass's wall time by their thread time (but for
+  // the ordering of the cells, which is early ray termination's alone).
+  const double wall = Seconds(begin, Clock::now()) - orderingSeconds;
   const double busy = sampling + building + terminating;
   counters.SamplingSeconds += busy > 0 ? wall * sampling / busy : wall;
   counters.PartialCompositeSeconds += busy > 0 ? wall * building / busy : 0;
-  counters.EarlyRayTerminationSeconds += busy > 0 ? wall * terminating / busy : 0;
+  counters.EarlyRayTerminationSeconds +=
+    orderingSeconds + (busy > 0 ? wall * terminating / busy : 0);
   return partials;
 }
 
