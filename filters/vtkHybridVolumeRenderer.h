@@ -136,7 +136,7 @@ public:
   ///@{
   /// Early ray termination: a ray stops once the opacity along it passes 1 - 1e-4, so opaque
   /// data costs less. The image then differs from the full one by at most 1e-4 in each channel
-  /// (hvr/SampleCells.h). Applies to the sampled integration mode. Default off.
+  /// (hvr/SampleCells.h). Applies to both integration modes. Default off.
   vtkSetMacro(EarlyRayTermination, bool);
   vtkGetMacro(EarlyRayTermination, bool);
   vtkBooleanMacro(EarlyRayTermination, bool);

@@ -126,7 +126,8 @@
           Stops each ray once the opacity along it passes 1 - 1e-4, so opaque data renders
           faster (the nearly-opaque preset several times faster than the almost-transparent
           one). The image changes by at most 1e-4 of full scale in each channel, below one level
-          of an 8-bit image. Applies to the Sampled integration mode. Off by default.
+          of an 8-bit image. Applies to both integration modes, Sampled and Exact. Off by
+          default.
         </Documentation>
       </IntVectorProperty>
 

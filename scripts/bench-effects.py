@@ -3,9 +3,10 @@
 # SPDX-License-Identifier: BSD-3-Clause
 """make bench-effects: what early ray termination costs and saves, in one run.
 
-The built-in head at each --size, with the almost-transparent and the nearly-opaque opacity
-presets, early ray termination off and on, renders interleaved so that a neighbour's load falls on
-all alike; each figure is the median of --repeats. It prints and writes (--output, JSON):
+The built-in head at each --size, in the --integration mode, with the almost-transparent and the
+nearly-opaque opacity presets, early ray termination off and on, renders interleaved so that a
+neighbour's load falls on all alike; each figure is the median of --repeats. It prints and writes
+(--output, JSON):
 - TotalSeconds, Samples and EarlyRayTerminationSeconds from hvr-render --timings;
 - the nearly-opaque render's speed-up over the almost-transparent one, termination on;
 - the largest difference termination makes to the image, in float and in 8-bit levels
@@ -31,12 +32,12 @@ import hvraccuracy  # noqa: E402
 PRESETS = ["almost-transparent", "nearly-opaque"]
 
 
-def render(binary, size, preset, termination, work, tag):
+def render(binary, size, preset, termination, work, tag, integration):
     raw = os.path.join(work, tag + ".raw")
     timings = os.path.join(work, tag + ".json")
     command = [binary, "--tf", preset, "--size", "%dx%d" % (size, size), "--quiet",
                "--output", os.path.join(work, tag + ".png"), "--output-raw", raw,
-               "--timings", timings]
+               "--timings", timings, "--integration", integration]
     if termination is not None:
         command += ["--early-termination", termination]
     subprocess.run(command, check=True, stdout=subprocess.DEVNULL)
@@ -52,6 +53,7 @@ def main():
     parser.add_argument("--baseline", help="another build's hvr-render, to compare with off")
     parser.add_argument("--sizes", default="512")
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--integration", default="sampled", help="sampled or exact")
     parser.add_argument("--output", default="bench-effects.json")
     args = parser.parse_args()
     binary = os.path.join(args.build, "bin", "hvr-render")
@@ -68,12 +70,13 @@ def main():
                     tag = "%d-%s-%s-%d" % (size, preset, termination, repeat)
                     raw, figures = render(program, size, preset,
                                           None if termination == "baseline" else termination,
-                                          work, tag)
+                                          work, tag, args.integration)
                     runs.setdefault((preset, termination), []).append(figures)
                     images[(preset, termination)] = hvraccuracy.read_rgba(raw, size, size)
             for preset, termination, _ in variants:
                 r = runs[(preset, termination)]
-                entry = {"size": size, "preset": preset, "termination": termination,
+                entry = {"size": size, "integration": args.integration, "preset": preset,
+                         "termination": termination,
                          "total_seconds": statistics.median(f["TotalSeconds"] for f in r),
                          "samples": r[0]["Samples"],
                          "termination_seconds": statistics.median(
@@ -103,16 +106,19 @@ def main():
                 "opaque_speedup_over_transparent_off":
                     t[("almost-transparent", "off")] / t[("nearly-opaque", "on")],
                 "transparent_cost_on_over_off":
-                    t[("almost-transparent", "on")] / t[("almost-transparent", "off")]}
+                    t[("almost-transparent", "on")] / t[("almost-transparent", "off")],
+                "opaque_speedup_on_over_off":
+                    t[("nearly-opaque", "off")] / t[("nearly-opaque", "on")]}
         if args.baseline:
             line["off_over_baseline"] = {
                 p: t[(p, "off")] / t[(p, "baseline")] for p in PRESETS}
         summary.append(line)
         print("%d^2: nearly-opaque with termination is %.2fx faster than almost-transparent "
-              "with it (%.2fx than without); on almost-transparent, termination costs %.3fx"
+              "with it (%.2fx than without); termination makes nearly-opaque %.2fx faster and "
+              "costs almost-transparent %.3fx"
               % (size, line["opaque_speedup_over_transparent_on"],
                  line["opaque_speedup_over_transparent_off"],
-                 line["transparent_cost_on_over_off"]))
+                 line["opaque_speedup_on_over_off"], line["transparent_cost_on_over_off"]))
         if args.baseline:
             print("%d^2: off / baseline time: %s" % (size, ", ".join(
                 "%s %.3f" % (p, v) for p, v in line["off_over_baseline"].items())))
