@@ -118,9 +118,17 @@ void ExchangePartialsAndLargeCells(const device::Invoker& invoker, Ranks& ranks,
   std::vector<std::vector<PartialComposite>> partials(locals);
   std::vector<std::vector<LargeCellRecord>> cells(locals);
   std::vector<std::vector<std::uint64_t>> partialCounts(locals), cellCounts(locals);
+  // A single rank would only send its large cells to itself, through three copies: it keeps
+  // them where they are instead, and phase 4 samples them in its own mesh (RankWork).
+  const bool keep = ranks.Size() == 1;
   timer.ForEachRank(F::ExchangeSeconds, 0.5, [&](int i) {
     partials[i] = PackPartials(work[i].Partials, lattice, tiling, partialCounts[i]);
     std::vector<PartialComposite>().swap(work[i].Partials);
+    if (keep)
+    {
+      work[i].KeptLargeCells = true;
+      return;
+    }
     cells[i] = PackLargeCells(
       invoker, meshes[i], work[i].Assessment, work[i].Large, tiling, cellCounts[i]);
     work[i].Assessment = CellAssessment();
@@ -134,13 +142,20 @@ void ExchangePartialsAndLargeCells(const device::Invoker& invoker, Ranks& ranks,
     partials.clear();
     for (std::size_t i = 0; i < locals; ++i)
       work[i].Partials.swap(received[i]);
-    receivedCells = ExchangeItems(ranks, cells, cellCounts, cellCounters);
+    if (!keep)
+      receivedCells = ExchangeItems(ranks, cells, cellCounts, cellCounters);
     cells.clear();
   });
   timer.ForEachRank(F::ExchangeSeconds, 0.55, [&](int i) {
+    work[i].PartialExchange = partialCounters[i];
+    if (keep)
+    {
+      // Counted as the exchange would have counted them: each kept by its rank, no bytes.
+      work[i].CellExchange.Sent = work[i].CellExchange.Received = work[i].Large.size();
+      return;
+    }
     work[i].ReceivedCells = UnpackLargeCells(invoker, receivedCells[i]);
     std::vector<LargeCellRecord>().swap(receivedCells[i]);
-    work[i].PartialExchange = partialCounters[i];
     work[i].CellExchange = cellCounters[i];
   });
 }

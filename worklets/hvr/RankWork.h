@@ -25,6 +25,9 @@ struct RankWork
   /// rank for the pixels of its tile, then with those of its large cells (phase 4).
   std::vector<PartialComposite> Partials;
   TetMeshData ReceivedCells;      ///< the large cells that overlap its tile (phase 3)
+  /// Phase 3 on a single rank: the rank kept its large cells (Large, with Assessment) instead of
+  /// sending them to itself, and ReceivedCells is empty; phase 4 samples them in its own mesh.
+  bool KeptLargeCells = false;
   SamplingCounters ObjectOrder;   ///< phase 2
   SamplingCounters ImageOrder;    ///< phase 4
   ExchangeCounters PartialExchange, CellExchange; ///< phase 3

@@ -66,11 +66,24 @@ void ListCells(const device::Invoker& invoker, double threshold, bool chosen, Ra
 
 /// Phase 4 for one rank: assess the large cells it received (all are large at threshold 1) and
 /// sample them over its tile; their partial composites join the tile's. keys: the lattice the
-/// partial composites are keyed on (the ExactKeyLattice in exact mode, else lattice).
+/// partial composites are keyed on (the ExactKeyLattice in exact mode, else lattice). own: the
+/// rank's mesh, whose large cells a single rank kept rather than received (RankWork).
 void SampleReceivedCells(const device::Invoker& invoker, const SampleLattice& lattice,
   const SampleLattice& keys, const TransferFunctionTable& table, const PixelWindow& tile,
-  IntegrationMode integration, const Effects& effects, RankWork& work)
+  IntegrationMode integration, const Effects& effects, const TetMesh& own, RankWork& work)
 {
+  if (work.KeptLargeCells)
+  {
+    // The very cells the exchange would have copied, in the same order, with the footprints
+    // their copies would get: the same samples (and image).
+    const std::vector<PartialComposite> partials =
+      SampleCellsInWindow(invoker, own, work.Large, work.Assessment.Footprints.data(), keys,
+        table, tile, work.ImageOrder, nullptr, integration, effects);
+    work.Partials.insert(work.Partials.end(), partials.begin(), partials.end());
+    work.Assessment = CellAssessment();
+    std::vector<std::uint32_t>().swap(work.Large);
+    return;
+  }
   const TetMesh received = work.ReceivedCells.View();
   const CellAssessment assessment = AssessAllCells(
     invoker, received, lattice, table, 1.0, integration == IntegrationMode::Exact);
@@ -189,8 +202,8 @@ Image Render(Ranks& ranks, const device::Invoker& invoker, const std::vector<Tet
   });
   ExchangePartialsAndLargeCells(invoker, ranks, timer, tiling, keys, meshes, work);
   timer.ForEachRank(F::ImageOrderSamplingSeconds, 0.9, [&](int i) {
-    SampleReceivedCells(
-      invoker, lattice, keys, table, tiling.Tile(ranks.Rank(i)), integration, effects, work[i]);
+    SampleReceivedCells(invoker, lattice, keys, table, tiling.Tile(ranks.Rank(i)), integration,
+      effects, meshes[i], work[i]);
   });
   std::vector<std::vector<float>> tiles(work.size());
   timer.ForEachRank(F::CompositingSeconds, 0.95, [&](int i) {
