@@ -103,12 +103,16 @@ float NearestDepth(const TetMesh& mesh, std::uint32_t tet, const SampleLattice& 
   return double(down) > nearest ? std::nextafter(down, -HUGE_VALF) : down;
 }
 
-/// The cells of a tile sampled between two followings of its rays. Following them costs a pass
-/// over the tile's pixels, small against sampling a dozen cells; smaller slabs stop rays sooner
-/// (16 cells or 1/64 of the tile's rather than 64 or 1/32: 7% fewer samples on the opaque head).
-std::size_t SlabSize(std::size_t count)
+/// The cells of a tile (count in all) sampled before the next following of its rays, after a
+/// slab of slab cells; darkest: the least transmittance of a ray still running after it.
+/// Following costs a pass over the tile's pixels, small against sampling a dozen cells, and small
+/// slabs stop rays sooner (16 cells or 1/64 of the tile's rather than 64 or 1/32: 7% fewer samples
+/// on the nearly-opaque head). While every running ray keeps more than 1% of its light, far from
+/// the stop at 1e-4, the slab doubles, up to 256 cells: transparent data is followed less often.
+std::size_t NextSlab(std::size_t slab, std::size_t count, double darkest)
 {
-  return std::max<std::size_t>(16, count / 64);
+  const std::size_t least = std::max<std::size_t>(16, count / 64);
+  return darkest < 0.01 ? least : std::min(2 * slab, std::max<std::size_t>(256, least));
 }
 
 /// An unsigned key in the order of the float (finite) v.
@@ -190,7 +194,7 @@ TileTimes TerminatedSampleTile(const TetMesh& mesh, const std::uint32_t* cells,
   termination += Seconds(t0, t1);
   worklet::SampleCells sample(mesh, lattice, tile, buffer);
   sample.Stops = stop;
-  const std::size_t slab = SlabSize(count);
+  std::size_t slab = NextSlab(0, count, 0.0);
   std::size_t p = 0;
   while (p < count && running > 0)
   {
@@ -232,6 +236,7 @@ TileTimes TerminatedSampleTile(const TetMesh& mesh, const std::uint32_t* cells,
     // Every sample in front of the next cell's nearest depth is in the buffer (one index of
     // margin, again): follow each running pixel's transmittance up to there.
     const int complete = lattice.LastSampleBefore(nearest[cells[p]]) - 1;
+    double darkest = 0.0; // log2 of the least transmittance of a running ray
     for (int local = 0; local < pixels; ++local)
     {
       if (stop[local] < spr)
@@ -257,7 +262,10 @@ TileTimes TerminatedSampleTile(const TetMesh& mesh, const std::uint32_t* cells,
       }
       exponent[local] = e;
       followed[local] = std::max(followed[local], complete + 1);
+      if (stop[local] == spr)
+        darkest = std::min(darkest, e);
     }
+    slab = NextSlab(slab, count, std::exp2(darkest));
     termination += Seconds(s1, Clock::now());
   }
 
@@ -361,7 +369,7 @@ TileTimes TerminatedIntegrateTile(const TetMesh& mesh, const std::uint32_t* cell
 
   worklet::IntegrateCells integrate(mesh, keys, table, tile, out);
   integrate.Stops = stop;
-  const std::size_t slab = SlabSize(count);
+  std::size_t slab = NextSlab(0, count, 0.0);
   termination += Seconds(t0, Clock::now());
   std::size_t p = 0;
   while (p < count && running > 0)
@@ -408,13 +416,21 @@ TileTimes TerminatedIntegrateTile(const TetMesh& mesh, const std::uint32_t* cell
     for (std::size_t i = made; i < out.size(); ++i)
       if (!follow(i, complete))
         pending.push_back(i);
+    double darkest = 0.0; // log2 of the least transmittance of a running ray
     for (int local = 0; local < pixels; ++local)
-      if (stop[local] == spr && exponent[local] < limit)
+    {
+      if (stop[local] < spr)
+        continue;
+      if (exponent[local] < limit)
       {
         stop[local] = complete;
         --running;
         nearestStop = std::min(nearestStop, complete);
       }
+      else
+        darkest = std::min(darkest, exponent[local]);
+    }
+    slab = NextSlab(slab, count, std::exp2(darkest));
     termination += Seconds(s1, Clock::now());
   }
 
