@@ -143,9 +143,8 @@ std::vector<std::uint32_t> FrontToBack(const device::Invoker& invoker, const Tet
 /// Early ray termination within one tile (Effects::EarlyRayTermination). The tile's cells come
 /// front to back by their nearest depth (FrontToBack, nearest) and are sampled in slabs. After a
 /// slab, every sample in front of the next cell's nearest depth that this tile's cells own is in
-/// the buffer, so each pixel's
-/// transmittance over them is known up to that depth; a pixel whose transmittance has dropped
-/// below TerminationTransmittance stops there. A cell is then skipped when every pixel of its
+/// the buffer, so each pixel's transmittance over them is known up to that depth; a pixel whose
+/// transmittance has dropped below TerminationTransmittance stops there. A cell is then skipped when every pixel of its
 /// footprint in the tile stopped in front of it, and the samples behind a pixel's stop are
 /// dropped before the partial composites are built.
 ///
