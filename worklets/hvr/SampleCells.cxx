@@ -144,9 +144,9 @@ std::vector<std::uint32_t> FrontToBack(const device::Invoker& invoker, const Tet
 /// front to back by their nearest depth (FrontToBack, nearest) and are sampled in slabs. After a
 /// slab, every sample in front of the next cell's nearest depth that this tile's cells own is in
 /// the buffer, so each pixel's transmittance over them is known up to that depth; a pixel whose
-/// transmittance has dropped below TerminationTransmittance stops there. A cell is then skipped when every pixel of its
-/// footprint in the tile stopped in front of it, and the samples behind a pixel's stop are
-/// dropped before the partial composites are built.
+/// transmittance has dropped below TerminationTransmittance stops there. A cell is then skipped
+/// when every pixel of its footprint in the tile stopped in front of it, and the samples behind a
+/// pixel's stop are dropped before the partial composites are built.
 ///
 /// The bound: along a ray, the transmittance of all cells (every rank's, every pass's) in front
 /// of a depth is at most that of this tile's cells in front of it. The dropped samples all lie
