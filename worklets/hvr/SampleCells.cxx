@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstring>
 #include <mutex>
 
 namespace hvr
@@ -90,24 +91,62 @@ std::vector<float> LeastOpacity(const TransferFunctionTable& table)
   return least;
 }
 
-/// The view depth of a tetrahedron's nearest vertex: no sample it owns lies nearer (but for the
-/// rounding tolerance of SampleCells, a hair).
-double NearestDepth(const TetMesh& mesh, std::uint32_t tet, const SampleLattice& lattice)
+/// The view depth of a tetrahedron's nearest vertex rounded down to a float: no sample it owns
+/// lies nearer (but for the rounding tolerance of SampleCells, a hair).
+float NearestDepth(const TetMesh& mesh, std::uint32_t tet, const SampleLattice& lattice)
 {
   const std::int64_t* c = mesh.Connectivity + 4 * std::size_t(tet);
   double nearest = HUGE_VAL;
   for (int i = 0; i < 4; ++i)
     nearest = std::min(nearest, Dot(mesh.Point(c[i]) - lattice.Eye, lattice.Forward));
-  return nearest;
+  const float down = float(nearest);
+  return double(down) > nearest ? std::nextafter(down, -HUGE_VALF) : down;
 }
 
-/// Early ray termination within one tile (Effects::EarlyRayTermination). The tile's cells are
-/// sampled front to back by their nearest depth, in slabs. After a slab, every sample in front of
-/// the next cell's nearest depth that this tile's cells own is in the buffer, so each pixel's
-/// transmittance over them is known up to that depth; a pixel whose transmittance has dropped
-/// below TerminationTransmittance stops there. A cell is then skipped when every pixel of its
-/// footprint in the tile stopped in front of it, and the samples behind a pixel's stop are
-/// dropped before the partial composites are built.
+/// The cells of a tile (count in all) sampled before the next following of its rays, after a
+/// slab of slab cells; darkest: the least transmittance of a ray still running after it.
+/// Following costs a pass over the tile's pixels, small against sampling a dozen cells, and small
+/// slabs stop rays sooner (16 cells or 1/64 of the tile's rather than 64 or 1/32: 7% fewer samples
+/// on the nearly-opaque head). While every running ray keeps more than 1% of its light, far from
+/// the stop at 1e-4, the slab doubles, up to 256 cells: transparent data is followed less often.
+std::size_t NextSlab(std::size_t slab, std::size_t count, double darkest)
+{
+  const std::size_t least = std::max<std::size_t>(16, count / 64);
+  return darkest < 0.01 ? least : std::min(2 * slab, std::max<std::size_t>(256, least));
+}
+
+/// An unsigned key in the order of the float (finite) v.
+std::uint32_t SortableKey(float v)
+{
+  std::uint32_t bits;
+  std::memcpy(&bits, &v, sizeof bits);
+  return (bits & 0x80000000u) ? ~bits : (bits | 0x80000000u);
+}
+
+/// Early ray termination: the cells front to back by the depth of their nearest vertex (a stable
+/// sort, so ties keep their order), and that depth in nearest, indexed by tetrahedron id. Binned
+/// in this order, every tile's cells are front to back.
+std::vector<std::uint32_t> FrontToBack(const device::Invoker& invoker, const TetMesh& mesh,
+  const std::vector<std::uint32_t>& cells, const SampleLattice& lattice,
+  std::vector<float>& nearest)
+{
+  nearest.assign(mesh.NumberOfTets, 0.f);
+  std::vector<std::uint32_t> keys(cells.size()), ordered(cells);
+  invoker(cells.size(), [&](std::size_t i) {
+    nearest[cells[i]] = NearestDepth(mesh, cells[i], lattice);
+    keys[i] = SortableKey(nearest[cells[i]]);
+  });
+  invoker.SortByKey(keys, ordered);
+  return ordered;
+}
+
+/// Early ray termination within one tile (Effects::EarlyRayTermination). The tile's cells come
+/// front to back by their nearest depth (FrontToBack, nearest) and are sampled in slabs. After a
+/// slab, every sample in front of the next cell's nearest depth that this tile's cells own is in
+/// the buffer, so each pixel's transmittance over them is known up to that depth; a pixel whose
+/// transmittance has dropped below TerminationTransmittance stops there. A cell is then skipped
+/// when every pixel of its footprint in the tile stopped in front of it, and the samples behind a
+/// pixel's stop are dropped before the partial composites are built.
 ///
 /// The bound: along a ray, the transmittance of all cells (every rank's, every pass's) in front
 /// of a depth is at most that of this tile's cells in front of it. The dropped samples all lie
@@ -118,21 +157,15 @@ double NearestDepth(const TetMesh& mesh, std::uint32_t tet, const SampleLattice&
 __attribute__((target_clones("avx2", "default"), flatten))
 #endif
 TileTimes TerminatedSampleTile(const TetMesh& mesh, const std::uint32_t* cells,
-  std::size_t count, const CellFootprint* footprints, const SampleLattice& lattice,
-  const TransferFunctionTable& table, const float* leastOpacity, const PixelWindow& tile,
-  TileSampleBuffer& buffer, std::vector<PartialComposite>& out)
+  std::size_t count, const CellFootprint* footprints, const float* nearest,
+  const SampleLattice& lattice, const TransferFunctionTable& table, const float* leastOpacity,
+  const PixelWindow& tile, TileSampleBuffer& buffer, std::vector<PartialComposite>& out)
 {
   TileTimes times;
   const int spr = lattice.SamplesPerRay;
   buffer.Prepare(TileSize * TileSize, spr);
   const Clock::time_point t0 = Clock::now();
   double termination = 0;
-
-  // The cells front to back by the depth of their nearest vertex.
-  std::vector<std::pair<double, std::uint32_t>> order(count);
-  for (std::size_t p = 0; p < count; ++p)
-    order[p] = { NearestDepth(mesh, cells[p], lattice), cells[p] };
-  std::sort(order.begin(), order.end());
 
   // Each pixel's stop (the first depth index it no longer needs; spr while it runs on), how far
   // its samples have been followed, the log2 of its transmittance so far, and the distance
@@ -160,19 +193,17 @@ TileTimes TerminatedSampleTile(const TetMesh& mesh, const std::uint32_t* cells,
   termination += Seconds(t0, t1);
   worklet::SampleCells sample(mesh, lattice, tile, buffer);
   sample.Stops = stop;
-  // Slabs of a few dozen cells: following the rays after each costs a pass over the tile's
-  // pixels, small against sampling that many cells.
-  const std::size_t slab = std::max<std::size_t>(64, count / 32);
+  std::size_t slab = NextSlab(0, count, 0.0);
   std::size_t p = 0;
   while (p < count && running > 0)
   {
     const Clock::time_point s0 = Clock::now();
     for (const std::size_t end = std::min(count, p + slab); p < end; ++p)
     {
-      const std::uint32_t cell = order[p].second;
+      const std::uint32_t cell = cells[p];
       const CellFootprint& f = footprints[cell];
       // One index in front of the nearest depth, against the sampling's rounding tolerance.
-      const int front = lattice.LastSampleBefore(order[p].first);
+      const int front = lattice.LastSampleBefore(nearest[cell]);
       if (front < nearestStop)
       {
         times.Samples += sample(cell, f.X0, f.X1, f.Y0, f.Y1);
@@ -203,7 +234,8 @@ TileTimes TerminatedSampleTile(const TetMesh& mesh, const std::uint32_t* cells,
       break;
     // Every sample in front of the next cell's nearest depth is in the buffer (one index of
     // margin, again): follow each running pixel's transmittance up to there.
-    const int complete = lattice.LastSampleBefore(order[p].first) - 1;
+    const int complete = lattice.LastSampleBefore(nearest[cells[p]]) - 1;
+    double darkest = 0.0; // log2 of the least transmittance of a running ray
     for (int local = 0; local < pixels; ++local)
     {
       if (stop[local] < spr)
@@ -229,7 +261,10 @@ TileTimes TerminatedSampleTile(const TetMesh& mesh, const std::uint32_t* cells,
       }
       exponent[local] = e;
       followed[local] = std::max(followed[local], complete + 1);
+      if (stop[local] == spr)
+        darkest = std::min(darkest, e);
     }
+    slab = NextSlab(slab, count, std::exp2(darkest));
     termination += Seconds(s1, Clock::now());
   }
 
@@ -278,6 +313,141 @@ TileTimes IntegrateTile(const TetMesh& mesh, const std::uint32_t* cells, std::si
   times.Sampling = Seconds(t0, Clock::now());
   return times;
 }
+/// Early ray termination in the exact mode, as TerminatedSampleTile does it in the sampled one.
+/// The tile's cells are integrated front to back by their nearest depth, in slabs. No cell yet to
+/// come has a segment that starts in front of the next cell's nearest depth (less one key
+/// interval against rounding), so after a slab the segments of each pixel that start in front of
+/// it are all known, and the product of their (1 - A) is the transmittance of this tile's cells up
+/// to there. A pixel where it has dropped below TerminationTransmittance stops at that key
+/// interval: segments that start at or behind the stop are no longer integrated, and those the
+/// tile made before are dropped. The bound is TerminatedSampleTile's: every pass keeps every
+/// segment that starts in front of the nearest stop on the ray, whose transmittance is below
+/// 1e-4, and the segments behind add at most that to a channel.
+TileTimes TerminatedIntegrateTile(const TetMesh& mesh, const std::uint32_t* cells,
+  std::size_t count, const CellFootprint* footprints, const float* nearest,
+  const SampleLattice& keys,
+  const TransferFunctionTable& table, const PixelWindow& tile, std::vector<PartialComposite>& out)
+{
+  TileTimes times;
+  const Clock::time_point t0 = Clock::now();
+  double termination = 0;
+  const int spr = keys.SamplesPerRay;
+  // The key interval in front of the one holding view depth s: no segment of a cell whose nearest
+  // depth is s starts in front of it.
+  auto front = [&](double s) {
+    return FloorClamped((s - keys.Near) * keys.InverseStep, 0, spr - 1) - 1;
+  };
+
+  // Each pixel's stop (the first key interval where no segment may start; spr while it runs on)
+  // and the log2 of the transmittance of its segments counted so far.
+  const int width = tile.Width(), pixels = width * tile.Height();
+  std::int32_t stop[TileSize * TileSize];
+  double exponent[TileSize * TileSize];
+  for (int local = 0; local < pixels; ++local)
+  {
+    stop[local] = spr;
+    exponent[local] = 0.0;
+  }
+  const double limit = std::log2(TerminationTransmittance);
+  int running = pixels;  // pixels that have not stopped
+  int nearestStop = spr; // the smallest stop of the tile
+  // The segments made but not counted yet, because they start at or behind the depth up to
+  // which the rays have been followed.
+  std::vector<std::size_t> pending;
+  // Counts segment i into its pixel's transmittance if it starts in front of key interval
+  // complete; false if not.
+  auto follow = [&](std::size_t i, int complete) {
+    const std::uint32_t start = out[i].Start;
+    const std::size_t pixel = keys.PixelOf(start);
+    if (int(start - keys.GlobalIndex(pixel, 0)) >= complete)
+      return false;
+    const int x = int(pixel % std::size_t(keys.Width)), y = int(pixel / std::size_t(keys.Width));
+    exponent[(y - tile.Y0) * width + (x - tile.X0)] += std::log2(1.0 - double(out[i].A));
+    return true;
+  };
+
+  worklet::IntegrateCells integrate(mesh, keys, table, tile, out);
+  integrate.Stops = stop;
+  std::size_t slab = NextSlab(0, count, 0.0);
+  termination += Seconds(t0, Clock::now());
+  std::size_t p = 0;
+  while (p < count && running > 0)
+  {
+    const Clock::time_point s0 = Clock::now();
+    const std::size_t made = out.size();
+    for (const std::size_t end = std::min(count, p + slab); p < end; ++p)
+    {
+      const std::uint32_t cell = cells[p];
+      const CellFootprint& f = footprints[cell];
+      const int first = front(nearest[cell]);
+      if (first < nearestStop)
+      {
+        times.Samples += integrate(cell, f.X0, f.X1, f.Y0, f.Y1);
+        continue;
+      }
+      // Integrate only over the box of the footprint's pixels that have not stopped in front of
+      // the cell (and skip the cell when there are none).
+      const int x0 = std::max(f.X0, tile.X0), x1 = std::min(f.X1, tile.X1 - 1);
+      const int y0 = std::max(f.Y0, tile.Y0), y1 = std::min(f.Y1, tile.Y1 - 1);
+      int bx0 = x1 + 1, bx1 = x0 - 1, by0 = y1 + 1, by1 = y0 - 1;
+      for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x)
+          if (stop[(y - tile.Y0) * width + (x - tile.X0)] > first)
+          {
+            bx0 = std::min(bx0, x);
+            bx1 = std::max(bx1, x);
+            by0 = std::min(by0, y);
+            by1 = std::max(by1, y);
+          }
+      if (bx0 <= bx1)
+        times.Samples += integrate(cell, bx0, bx1, by0, by1);
+    }
+    const Clock::time_point s1 = Clock::now();
+    times.Sampling += Seconds(s0, s1);
+    if (p == count)
+      break;
+    const int complete = front(nearest[cells[p]]);
+    std::size_t kept = 0;
+    for (const std::size_t i : pending)
+      if (!follow(i, complete))
+        pending[kept++] = i;
+    pending.resize(kept);
+    for (std::size_t i = made; i < out.size(); ++i)
+      if (!follow(i, complete))
+        pending.push_back(i);
+    double darkest = 0.0; // log2 of the least transmittance of a running ray
+    for (int local = 0; local < pixels; ++local)
+    {
+      if (stop[local] < spr)
+        continue;
+      if (exponent[local] < limit)
+      {
+        stop[local] = complete;
+        --running;
+        nearestStop = std::min(nearestStop, complete);
+      }
+      else
+        darkest = std::min(darkest, exponent[local]);
+    }
+    slab = NextSlab(slab, count, std::exp2(darkest));
+    termination += Seconds(s1, Clock::now());
+  }
+
+  // Drop the segments made before their pixel stopped that start at or behind its stop.
+  const Clock::time_point t2 = Clock::now();
+  if (running < pixels)
+    out.erase(std::remove_if(out.begin(), out.end(),
+                [&](const PartialComposite& segment) {
+                  const std::size_t pixel = keys.PixelOf(segment.Start);
+                  const int x = int(pixel % std::size_t(keys.Width));
+                  const int y = int(pixel / std::size_t(keys.Width));
+                  return int(segment.Start - keys.GlobalIndex(pixel, 0)) >=
+                    stop[(y - tile.Y0) * width + (x - tile.X0)];
+                }),
+      out.end());
+  times.Termination = termination + Seconds(t2, Clock::now());
+  return times;
+}
 } // namespace
 
 IntegrationMode ParseIntegrationMode(const std::string& name)
@@ -317,23 +487,32 @@ std::vector<PartialComposite> SampleCellsInWindow(const device::Invoker& invoker
     ty0 = (y0 - window.Y0) / TileSize;
     ty1 = (y1 - window.Y0) / TileSize;
   };
-  std::vector<std::uint32_t> counts(cells.size()), offsets;
-  invoker(cells.size(), [&](std::size_t i) {
+  // Early ray termination bins the cells front to back (the sort is stable, so each tile's
+  // cells stay in that order).
+  const Clock::time_point ordering = Clock::now();
+  std::vector<float> nearest;
+  const std::vector<std::uint32_t> ordered = effects.EarlyRayTermination
+    ? FrontToBack(invoker, mesh, cells, lattice, nearest)
+    : std::vector<std::uint32_t>();
+  const double orderingSeconds = Seconds(ordering, Clock::now());
+  const std::vector<std::uint32_t>& binned = effects.EarlyRayTermination ? ordered : cells;
+  std::vector<std::uint32_t> counts(binned.size()), offsets;
+  invoker(binned.size(), [&](std::size_t i) {
     int tx0, tx1, ty0, ty1;
-    tileRange(footprints[cells[i]], tx0, tx1, ty0, ty1);
+    tileRange(footprints[binned[i]], tx0, tx1, ty0, ty1);
     counts[i] = std::uint32_t(std::max(0, tx1 - tx0 + 1) * std::max(0, ty1 - ty0 + 1));
   });
   const std::size_t pairs = invoker.ExclusiveScan(counts, offsets);
   std::vector<std::uint32_t> tileOfPair(pairs), cellOfPair(pairs);
-  invoker(cells.size(), [&](std::size_t i) {
+  invoker(binned.size(), [&](std::size_t i) {
     int tx0, tx1, ty0, ty1;
-    tileRange(footprints[cells[i]], tx0, tx1, ty0, ty1);
+    tileRange(footprints[binned[i]], tx0, tx1, ty0, ty1);
     std::size_t out = offsets[i];
     for (int ty = ty0; ty <= ty1; ++ty)
       for (int tx = tx0; tx <= tx1; ++tx)
       {
         tileOfPair[out] = std::uint32_t(ty * tilesX + tx);
-        cellOfPair[out++] = cells[i];
+        cellOfPair[out++] = binned[i];
       }
   });
   invoker.SortByKey(tileOfPair, cellOfPair);
@@ -370,12 +549,17 @@ std::vector<PartialComposite> SampleCellsInWindow(const device::Invoker& invoker
     tile.X1 = std::min(tile.X0 + TileSize, window.X1);
     tile.Y1 = std::min(tile.Y0 + TileSize, window.Y1);
     const TileTimes times = integration == IntegrationMode::Exact
-      ? IntegrateTile(mesh, cellOfPair.data() + tileStart[t], tileStart[t + 1] - tileStart[t],
-          footprints, lattice, table, tile, tilePartials[b])
+      ? (effects.EarlyRayTermination
+            ? TerminatedIntegrateTile(mesh, cellOfPair.data() + tileStart[t],
+                tileStart[t + 1] - tileStart[t], footprints, nearest.data(), lattice, table, tile,
+                tilePartials[b])
+            : IntegrateTile(mesh, cellOfPair.data() + tileStart[t],
+                tileStart[t + 1] - tileStart[t], footprints, lattice, table, tile,
+                tilePartials[b]))
       : effects.EarlyRayTermination
       ? TerminatedSampleTile(mesh, cellOfPair.data() + tileStart[t],
-          tileStart[t + 1] - tileStart[t], footprints, lattice, table, leastOpacity.data(), tile,
-          ThreadBuffer(), tilePartials[b])
+          tileStart[t + 1] - tileStart[t], footprints, nearest.data(), lattice, table,
+          leastOpacity.data(), tile, ThreadBuffer(), tilePartials[b])
       : SampleTile(mesh, cellOfPair.data() + tileStart[t], tileStart[t + 1] - tileStart[t],
           footprints, lattice, table, tile, ThreadBuffer(), tilePartials[b]);
     tileSamples[b] = times.Samples;
@@ -409,12 +593,14 @@ std::vector<PartialComposite> SampleCellsInWindow(const device::Invoker& invoker
     terminating += tileTerminationTime[b];
   }
   counters.PartialComposites += partials.size();
-  // The steps interleave tile by tile; split the pass's wall time by their thread time.
-  const double wall = Seconds(begin, Clock::now());
+  // The steps interleave tile by tile; split the pass's wall time by their thread time (but for
+  // the ordering of the cells, which is early ray termination's alone).
+  const double wall = Seconds(begin, Clock::now()) - orderingSeconds;
   const double busy = sampling + building + terminating;
   counters.SamplingSeconds += busy > 0 ? wall * sampling / busy : wall;
   counters.PartialCompositeSeconds += busy > 0 ? wall * building / busy : 0;
-  counters.EarlyRayTerminationSeconds += busy > 0 ? wall * terminating / busy : 0;
+  counters.EarlyRayTerminationSeconds +=
+    orderingSeconds + (busy > 0 ? wall * terminating / busy : 0);
   return partials;
 }
 

@@ -21,7 +21,7 @@ void TetMesh::Validate() const
   for (std::size_t i = 0; i < 4 * this->NumberOfTets; ++i)
   {
     const std::int64_t id = this->Connectivity[i];
-    // The message's words only on a failure: this loop runs over every id of every frame.
+    // Named only on error: a string for each of millions of ids would cost more than the check.
     auto tet = [i] { return "tetrahedron " + std::to_string(i / 4); };
     if (id < 0 || std::uint64_t(id) >= this->NumberOfPoints)
       throw Error(tet() + " refers to point id " + std::to_string(id) + ", but the mesh has " +
