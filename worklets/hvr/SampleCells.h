@@ -123,46 +123,49 @@ struct SampleCells
     const int spr = l.SamplesPerRay;
     const double farthest = std::fabs(l.Depth(spr - 1));
     const int tileWidth = this->Tile.Width();
+    // The four faces side by side in vector lanes: the per-pixel bounds below are then one
+    // vector division and a few vector operations instead of four of each (the same operations
+    // in the same order on every lane as on a scalar, so the same numbers).
+    const Double4 gx = { g[0].X, g[1].X, g[2].X, g[3].X };
+    const Double4 gy = { g[0].Y, g[1].Y, g[2].Y, g[3].Y };
+    const Double4 gz = { g[0].Z, g[1].Z, g[2].Z, g[3].Z };
+    const Double4 av = { a[0], a[1], a[2], a[3] };
+    const Double4 absA = { std::fabs(a[0]), std::fabs(a[1]), std::fabs(a[2]), std::fabs(a[3]) };
+    const Double4 one = { 1.0, 1.0, 1.0, 1.0 };
+    const Double4 tolerance = 1e-9 * (one + absA);
+    const Double4 huge = { HUGE_VAL, HUGE_VAL, HUGE_VAL, HUGE_VAL };
     std::uint64_t written = 0;
     for (int y = y0; y <= y1; ++y)
     {
       for (int x = x0; x <= x1; ++x)
       {
         const Vec3 d = l.RayDirection(x, y);
-        double b[4];
         // [enter, leave]: where every l_i >= -tolerance, the candidates. [inner0, inner1]: where
         // every l_i exceeds the largest tolerance Owns could use on this ray, so a sample
         // strictly inside needs no test (Owns would say yes without its exact path).
-        double enter = -HUGE_VAL, leave = HUGE_VAL, inner0 = -HUGE_VAL, inner1 = HUGE_VAL;
-        for (int i = 0; i < 4; ++i)
-        {
-          b[i] = Dot(g[i], d);
-          const double tolerance = 1e-9 * (1.0 + std::fabs(a[i]));
-          const double strict = 1e-9 * (1.0 + std::fabs(a[i]) + std::fabs(farthest * b[i]));
-          // l_i(s) >= t bounds s from below where b_i > 0, from above where b_i < 0. (Inline
-          // comparisons rather than std::fmax, which is a library call; none of these is NaN.)
-          if (b[i] > 0.0)
-          {
-            const double r = 1.0 / b[i];
-            const double from = -(a[i] + tolerance) * r, innerFrom = (strict - a[i]) * r;
-            enter = from > enter ? from : enter;
-            inner0 = innerFrom > inner0 ? innerFrom : inner0;
-          }
-          else if (b[i] < 0.0)
-          {
-            const double r = 1.0 / b[i];
-            const double to = -(a[i] + tolerance) * r, innerTo = (strict - a[i]) * r;
-            leave = to < leave ? to : leave;
-            inner1 = innerTo < inner1 ? innerTo : inner1;
-          }
-          else
-          {
-            if (a[i] < -tolerance)
-              enter = HUGE_VAL; // parallel to the face, outside it
-            if (!(a[i] > strict))
-              inner0 = HUGE_VAL;
-          }
-        }
+        // l_i(s) >= t bounds s from below where b_i > 0, from above where b_i < 0; where b_i = 0
+        // the ray is parallel to the face, and outside it when a_i < -tolerance.
+        const Double4 bv = (gx * d.X + gy * d.Y) + gz * d.Z;
+        const Double4 absFarB = { std::fabs(farthest * bv[0]), std::fabs(farthest * bv[1]),
+          std::fabs(farthest * bv[2]), std::fabs(farthest * bv[3]) };
+        const Double4 strict = 1e-9 * ((one + absA) + absFarB);
+        const Double4 r = one / bv;
+        const Double4 from = -(av + tolerance) * r, innerFrom = (strict - av) * r;
+        const auto rising = bv > 0.0, falling = bv < 0.0;
+        const auto parallel = bv == 0.0;
+        const Double4 lower = rising ? from : -huge;
+        const Double4 upper = falling ? from : huge;
+        const Double4 innerLower = rising ? innerFrom : -huge;
+        const Double4 innerUpper = falling ? innerFrom : huge;
+        const auto outside = parallel & (av < -tolerance);
+        const auto notInside = parallel & !(av > strict);
+        double enter = Max4(lower), leave = Min4(upper);
+        double inner0 = Max4(innerLower), inner1 = Min4(innerUpper);
+        if (outside[0] | outside[1] | outside[2] | outside[3])
+          enter = HUGE_VAL;
+        if (notInside[0] | notInside[1] | notInside[2] | notInside[3])
+          inner0 = HUGE_VAL;
+        const double b[4] = { bv[0], bv[1], bv[2], bv[3] };
         if (!(enter <= leave))
           continue;
         int k0, k1;
@@ -234,6 +237,19 @@ struct SampleCells
       }
     }
     return written;
+  }
+
+  /// Four doubles in one vector (GCC's vector extension, which Clang accepts too).
+  using Double4 = double __attribute__((vector_size(32)));
+  static double Max4(const Double4& v)
+  {
+    const double p = v[0] > v[1] ? v[0] : v[1], q = v[2] > v[3] ? v[2] : v[3];
+    return p > q ? p : q;
+  }
+  static double Min4(const Double4& v)
+  {
+    const double p = v[0] < v[1] ? v[0] : v[1], q = v[2] < v[3] ? v[2] : v[3];
+    return p < q ? p : q;
   }
 
   /// Does the tetrahedron own the sample at depth s on ray d?
