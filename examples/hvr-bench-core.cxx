@@ -210,28 +210,28 @@ double FusedSampleLimit(const TransferFunctionTable& table, float minimum, float
     // A different value ramp each run, across the scalar range, as a cell's samples are.
     const float fa = minimum + (maximum - minimum) * float(i % 97) / 97.f;
     const float fb = (maximum - minimum) * 1e-3f * float(1 + i % 7);
-    float cr[Run], cg[Run], cb[Run], power[Run], values[Run];
+    TransferFunctionTable::Float4 entry[Run];
+    float power[Run], values[Run];
     for (int j = 0; j < Run; ++j)
       values[j] = fa + float(j) * fb;
-    table.LookupRun(values, Run, cr, cg, cb, power);
+    table.LookupRun(values, Run, entry);
     double exponent = 0.0;
     for (int j = 0; j < Run; ++j)
     {
-      exponent += double(power[j] * 0.5f);
+      exponent += double(entry[j][3] * 0.5f);
       power[j] = float(exponent);
     }
     for (int j = 0; j < Run; ++j)
       power[j] = FastExp2(power[j]);
-    float transmittance = 1.f, r = 0.f, g = 0.f, b = 0.f;
+    float transmittance = 1.f;
+    TransferFunctionTable::Float4 color = { 0.f, 0.f, 0.f, 0.f };
     for (int j = 0; j < Run; ++j)
     {
       const float weight = transmittance - power[j];
-      r += weight * cr[j];
-      g += weight * cg[j];
-      b += weight * cb[j];
+      color += weight * entry[j];
       transmittance = power[j];
     }
-    sink += r + g + b + transmittance;
+    sink += color[0] + color[1] + color[2] + transmittance;
   }
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
   volatile float keep = sink;

@@ -78,7 +78,8 @@ struct BuildPartialComposites
       while (end + 1 <= last && !std::isnan(column[end + 1]))
         ++end;
       k = end + 1;
-      float r = 0.f, g = 0.f, b = 0.f;
+      // Red, green and blue in lanes 0 to 2 (lane 3 is carried along and not used).
+      TransferFunctionTable::Float4 color = { 0.f, 0.f, 0.f, 0.f };
       // Equation (1) through the transmittance T = 1 - A: each sample multiplies it by
       // 1 - a_in = 2^(log2(1 - a) Step |D| / UnitDistance), so after sample k it is 2^S_k with
       // S_k the running sum of the exponents, and the sample's weight (1 - A) a_in is
@@ -96,22 +97,18 @@ struct BuildPartialComposites
       {
         // Below 2^-40 the rest of the run adds nothing in float precision.
         const int n = end - chunk + 1 < Chunk ? end - chunk + 1 : Chunk;
-        float cr[Chunk], cg[Chunk], cb[Chunk], power[Chunk];
-        this->Table.LookupRun(column + chunk, n, cr, cg, cb, power);
+        TransferFunctionTable::Float4 entry[Chunk];
+        float power[Chunk];
+        this->Table.LookupRun(column + chunk, n, entry);
         if (Upto == Step::Lookup)
         {
           for (int j = 0; j < n; ++j)
-          {
-            r += cr[j];
-            g += cg[j];
-            b += cb[j];
-            transmittance += power[j];
-          }
+            color += entry[j];
           continue;
         }
         for (int j = 0; j < n; ++j)
         {
-          exponent += double(power[j] * distanceRatio);
+          exponent += double(entry[j][3] * distanceRatio);
           power[j] = float(exponent);
         }
         for (int j = 0; j < n; ++j)
@@ -119,15 +116,13 @@ struct BuildPartialComposites
         for (int j = 0; j < n; ++j)
         {
           const float weight = transmittance - power[j];
-          r += weight * cr[j];
-          g += weight * cg[j];
-          b += weight * cb[j];
+          color += weight * entry[j];
           transmittance = power[j];
         }
       }
-      const float a = 1.f - transmittance;
+      const float a = Upto == Step::Lookup ? 1.f + color[3] : 1.f - transmittance;
       if (a > 0.f)
-        out.push_back({ r, g, b, a, l.GlobalIndex(pixel, start), l.GlobalIndex(pixel, k - 1) });
+        out.push_back({ color[0], color[1], color[2], a, l.GlobalIndex(pixel, start), l.GlobalIndex(pixel, k - 1) });
     }
   }
 

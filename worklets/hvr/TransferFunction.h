@@ -106,22 +106,30 @@ public:
   TransferFunctionTable(const TransferFunction& function, float minimum, float maximum,
     double unitDistance);
 
+  /// Red, green, blue and log2(1 - opacity) in the four lanes of one vector (GCC's vector
+  /// extension, which Clang accepts too): an entry is read and interpolated as one vector.
+  using Float4 = float __attribute__((vector_size(16)));
+
   /// Colour and log2(1 - opacity) of a scalar value.
   void Lookup(float value, float& r, float& g, float& b, float& logTransparency) const
   {
-    this->LookupRun(&value, 1, &r, &g, &b, &logTransparency);
+    Float4 entry;
+    this->LookupRun(&value, 1, &entry);
+    r = entry[0];
+    g = entry[1];
+    b = entry[2];
+    logTransparency = entry[3];
   }
 
-  /// Lookup of n values at once, into separate arrays. The loop has no branch and no call; it
-  /// stays scalar (GCC 12 does not use gathers here), but it keeps the table reads out of the
-  /// compositing loop.
-  void LookupRun(const float* __restrict values, int n, float* __restrict r,
-    float* __restrict g, float* __restrict b, float* __restrict logTransparency) const
+  /// Lookup of n values at once, each into one Float4. The loop has no branch and no call: it
+  /// reads the two entries around a value as two vectors and interpolates all four lanes at
+  /// once, and it keeps the table reads out of the compositing loop.
+  void LookupRun(const float* __restrict values, int n, Float4* __restrict out) const
   {
     if (this->InverseStepScale == 1.f)
-      this->LookupRunScaled<false>(values, n, r, g, b, logTransparency);
+      this->LookupRunScaled<false>(values, n, out);
     else
-      this->LookupRunScaled<true>(values, n, r, g, b, logTransparency);
+      this->LookupRunScaled<true>(values, n, out);
   }
 
   /// True when every table entry that [low, high] touches has zero opacity, so that every scalar
@@ -152,8 +160,7 @@ private:
   float InverseStepScale = 1.f;
 
   template <bool Scaled>
-  void LookupRunScaled(const float* __restrict values, int n, float* __restrict r,
-    float* __restrict g, float* __restrict b, float* __restrict logTransparency) const
+  void LookupRunScaled(const float* __restrict values, int n, Float4* __restrict out) const
   {
     const float* __restrict entries = this->Entries.data();
     const float minimum = this->Minimum, inverseStep = this->InverseStep;
@@ -165,11 +172,10 @@ private:
       int i = int(t);
       i = i < TableSize - 2 ? i : TableSize - 2;
       const float w = t - float(i);
-      const float* e = entries + 4 * i;
-      r[j] = e[0] + w * (e[4] - e[0]);
-      g[j] = e[1] + w * (e[5] - e[1]);
-      b[j] = e[2] + w * (e[6] - e[2]);
-      logTransparency[j] = e[3] + w * (e[7] - e[3]);
+      Float4 e0, e1;
+      std::memcpy(&e0, entries + 4 * i, sizeof e0);
+      std::memcpy(&e1, entries + 4 * i + 4, sizeof e1);
+      out[j] = e0 + w * (e1 - e0);
     }
   }
 
