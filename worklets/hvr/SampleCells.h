@@ -134,10 +134,26 @@ struct SampleCells
     const Double4 one = { 1.0, 1.0, 1.0, 1.0 };
     const Double4 tolerance = 1e-9 * (one + absA);
     const Double4 huge = { HUGE_VAL, HUGE_VAL, HUGE_VAL, HUGE_VAL };
+    // The value at the eye, the same for every pixel's ray.
+    const double fa = a[0] * f[0] + a[1] * f[1] + a[2] * f[2] + a[3] * f[3];
+    // The projected vertices, to clip each row of the footprint to the cell's silhouette
+    // before any work per pixel (RowSpan). Only when every vertex lies beyond the lattice's
+    // first plane; otherwise each row keeps the footprint's full width.
+    double px[4], py[4];
+    bool clip = true;
+    for (int i = 0; i < 4; ++i)
+    {
+      double depth;
+      l.Project(v[i], px[i], py[i], depth);
+      clip = clip && depth >= l.Near && std::isfinite(px[i]) && std::isfinite(py[i]);
+    }
     std::uint64_t written = 0;
     for (int y = y0; y <= y1; ++y)
     {
-      for (int x = x0; x <= x1; ++x)
+      int rx0 = x0, rx1 = x1;
+      if (clip)
+        RowSpan(px, py, y, rx0, rx1);
+      for (int x = rx0; x <= rx1; ++x)
       {
         const Vec3 d = l.RayDirection(x, y);
         // [enter, leave]: where every l_i >= -tolerance, the candidates. [inner0, inner1]: where
@@ -175,7 +191,6 @@ struct SampleCells
         // One more candidate at each end against rounding in the index arithmetic; Owns decides.
         k0 = std::max(k0 - 1, 0);
         k1 = std::min(k1 + 1, l.LastSample(std::size_t(y) * std::size_t(l.Width) + x));
-        const double fa = a[0] * f[0] + a[1] * f[1] + a[2] * f[2] + a[3] * f[3];
         const double fb = b[0] * f[0] + b[1] * f[1] + b[2] * f[2] + b[3] * f[3];
         const int local = (y - this->Tile.Y0) * tileWidth + (x - this->Tile.X0);
         // Early ray termination: nothing from the pixel's stop on.
@@ -185,7 +200,7 @@ struct SampleCells
         int first = std::numeric_limits<int>::max(), last = -1;
         int k = k0;
         for (; k <= k1 && !(l.Depth(k) > inner0); ++k)
-          if (this->Owns(v, a, b, l.Depth(k), d))
+          if (this->Owns(v, av, bv, absA, l.Depth(k), d))
           {
             if (Interpolate)
               column[k] = float(fa + l.Depth(k) * fb);
@@ -221,7 +236,7 @@ struct SampleCells
           written += std::uint64_t(k - middle);
         }
         for (; k <= k1; ++k)
-          if (this->Owns(v, a, b, l.Depth(k), d))
+          if (this->Owns(v, av, bv, absA, l.Depth(k), d))
           {
             if (Interpolate)
               column[k] = float(fa + l.Depth(k) * fb);
@@ -252,21 +267,66 @@ struct SampleCells
     return p < q ? p : q;
   }
 
-  /// Does the tetrahedron own the sample at depth s on ray d?
-  bool Owns(const Vec3 v[4], const double a[4], const double b[4], double s, const Vec3& d) const
+  /// The pixels [x0, x1] of row y, narrowed to those within a margin of the silhouette of the
+  /// tetrahedron whose vertices project to (px, py): the convex hull of the four points. A pixel
+  /// is kept when its centre lies within Margin (in both x and y) of the hull, that is when x
+  /// lies within Margin of the x-extent of the hull's part in the band [y - Margin, y + Margin]:
+  /// the hull's vertices in the band and the crossings of its edges (among the six segments
+  /// between the points) with the band's two lines. A row that misses the hull gets x0 > x1.
+  /// Any sample the cell owns lies geometrically in the cell (Owns decides exactly), so its
+  /// pixel lies in the silhouette up to the rounding of the projection, far below Margin: the
+  /// pixels left out own no sample, and the sample set is the one the whole row gives.
+  static void RowSpan(const double px[4], const double py[4], int y, int& x0, int& x1)
   {
-    bool exact = false;
+    const double low = y - Margin, high = y + Margin;
+    double xmin = HUGE_VAL, xmax = -HUGE_VAL;
     for (int i = 0; i < 4; ++i)
     {
-      const double lambda = a[i] + s * b[i];
-      const double tolerance = 1e-9 * (1.0 + std::fabs(a[i]) + std::fabs(s * b[i]));
-      if (lambda < -tolerance)
-        return false;
-      if (lambda <= tolerance)
-        exact = true;
+      if (py[i] >= low && py[i] <= high)
+      {
+        xmin = px[i] < xmin ? px[i] : xmin;
+        xmax = px[i] > xmax ? px[i] : xmax;
+      }
+      for (int j = i + 1; j < 4; ++j)
+        for (const double line : { low, high })
+          if ((py[i] < line && py[j] > line) || (py[i] > line && py[j] < line))
+          {
+            const double x = px[i] + (line - py[i]) * ((px[j] - px[i]) / (py[j] - py[i]));
+            xmin = x < xmin ? x : xmin;
+            xmax = x > xmax ? x : xmax;
+          }
     }
-    if (!exact)
+    if (!(xmin <= xmax))
+    {
+      x1 = x0 - 1;
+      return;
+    }
+    x0 = std::max(x0, CeilClamped(xmin - Margin, x0, x1 + 1));
+    x1 = std::min(x1, FloorClamped(xmax + Margin, x0 - 1, x1));
+  }
+
+  /// RowSpan's margin in pixels: a thousand times the footprint's (AssessCells.h), which the
+  /// sampling already relies on at the footprint's edges.
+  static constexpr double Margin = 1e-3;
+
+  /// Does the tetrahedron own the sample at depth s on ray d? a, b: the four a_i and b_i, absA
+  /// the |a_i|. The first test runs on the four lanes at once, with the same operations on each
+  /// as on a scalar.
+  bool Owns(const Vec3 v[4], const Double4& av, const Double4& bv, const Double4& absA, double s,
+    const Vec3& d) const
+  {
+    const Double4 sb = s * bv;
+    const Double4 lambda = av + sb;
+    const Double4 absSb = { std::fabs(sb[0]), std::fabs(sb[1]), std::fabs(sb[2]),
+      std::fabs(sb[3]) };
+    const Double4 tol = 1e-9 * ((1.0 + absA) + absSb);
+    const auto out = lambda < -tol, near = lambda <= tol;
+    if (out[0] | out[1] | out[2] | out[3])
+      return false;
+    if (!(near[0] | near[1] | near[2] | near[3]))
       return true;
+    const double a[4] = { av[0], av[1], av[2], av[3] };
+    const double b[4] = { bv[0], bv[1], bv[2], bv[3] };
     const Vec3 p = this->Lattice.SamplePoint(d, s);
     for (int i = 0; i < 4; ++i)
     {
