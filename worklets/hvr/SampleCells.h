@@ -137,15 +137,16 @@ struct SampleCells
     // The value at the eye, the same for every pixel's ray.
     const double fa = a[0] * f[0] + a[1] * f[1] + a[2] * f[2] + a[3] * f[3];
     // The projected vertices, to clip each row of the footprint to the cell's silhouette
-    // before any work per pixel (RowSpan). Only when every vertex lies beyond the lattice's
-    // first plane; otherwise each row keeps the footprint's full width.
+    // before any work per pixel (RowSpan). Only for footprints of more than a few pixels, where
+    // it pays for the four projections, and when every vertex lies beyond the lattice's first
+    // plane; otherwise each row keeps the footprint's full width.
     double px[4], py[4];
-    bool clip = true;
-    for (int i = 0; i < 4; ++i)
+    bool clip = x1 - x0 >= 2 && y1 > y0;
+    for (int i = 0; i < 4 && clip; ++i)
     {
       double depth;
       l.Project(v[i], px[i], py[i], depth);
-      clip = clip && depth >= l.Near && std::isfinite(px[i]) && std::isfinite(py[i]);
+      clip = depth >= l.Near && std::isfinite(px[i]) && std::isfinite(py[i]);
     }
     std::uint64_t written = 0;
     for (int y = y0; y <= y1; ++y)
