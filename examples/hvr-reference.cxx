@@ -116,6 +116,9 @@ Options Parse(int argc, char* argv[])
     throw hvr::Error("--closed-form and --write-case need --case");
   if (o.UnitDistance < 0)
     throw hvr::Error("--unit-distance must be positive (or 0 for automatic)");
+  if (o.Shading)
+    throw hvr::Error("hvr-reference integrates the unshaded volume only: drop --shading (the "
+                     "renderer's own exact mode, --integration exact, shades)");
   return o;
 }
 

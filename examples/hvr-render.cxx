@@ -75,6 +75,15 @@ order ray casting. With no --input it renders the built-in MRI head as tetrahedr
                         (opacity past 1 - 1e-4), so opaque data renders faster; the image
                         changes by at most 1e-4 of full scale (under 1/255). The time it
                         takes is EarlyRayTerminationSeconds in the table
+  --shading on|off      gradient-based Blinn-Phong shading (default off), as ParaView's
+                        Shade: each cell is lit by the direction of its scalar gradient, so
+                        surfaces inside the volume show their shape. The time it takes is
+                        ShadingSeconds in the table
+  --lights L            kit | headlight (default kit): ParaView's default light kit, or one
+                        white light at the eye
+  --ambient A, --diffuse D, --specular S, --specular-power P
+                        the lighting coefficients, as ParaView's (defaults 0, 1, 0, 100):
+                        colour x (A + D x diffuse light) + S x highlight^P
   --size WxH            image size (default 512x512)
   --camera C            zoom-out | mid-zoom | zoom-in | inside (default mid-zoom), or
                         px,py,pz,fx,fy,fz,ux,uy,uz[,angle]

@@ -59,6 +59,18 @@ RenderOptions ParseRenderOptions(int argc, char* argv[], const ExtraOption& extr
       o.ErrorTarget = commandline::Fraction(value(), a);
     else if (a == "--early-termination")
       o.EarlyRayTermination = commandline::OnOff(value(), a);
+    else if (a == "--shading")
+      o.Shading = commandline::OnOff(value(), a);
+    else if (a == "--lights")
+      o.Lights = value();
+    else if (a == "--ambient")
+      o.Ambient = commandline::Numbers(value(), a).at(0);
+    else if (a == "--diffuse")
+      o.Diffuse = commandline::Numbers(value(), a).at(0);
+    else if (a == "--specular")
+      o.Specular = commandline::Numbers(value(), a).at(0);
+    else if (a == "--specular-power")
+      o.SpecularPower = commandline::Numbers(value(), a).at(0);
     else if (a == "--size")
       commandline::Size(value(), a, o.Width, o.Height);
     else if (a == "--camera")
@@ -128,6 +140,19 @@ void Configure(vtkHybridVolumeRenderer* filter, const RenderOptions& o)
                 "--integration exact has no sampling error; give one of them");
   filter->SetErrorTarget(o.ErrorTarget);
   filter->SetEarlyRayTermination(o.EarlyRayTermination);
+  const std::pair<const char*, double> coefficients[4] = { { "--ambient", o.Ambient },
+    { "--diffuse", o.Diffuse }, { "--specular", o.Specular },
+    { "--specular-power", o.SpecularPower / 100.0 } };
+  for (const auto& c : coefficients)
+    if (!(c.second >= 0.0 && c.second <= 1.0))
+      throw Error(std::string(c.first) + " must lie in [0, 1] ([0, 100] for --specular-power), "
+        "as ParaView's Ambient, Diffuse, Specular and SpecularPower");
+  filter->SetShade(o.Shading);
+  filter->SetAmbient(o.Ambient);
+  filter->SetDiffuse(o.Diffuse);
+  filter->SetSpecular(o.Specular);
+  filter->SetSpecularPower(o.SpecularPower);
+  filter->SetUseLightKit(ParseLightingPreset(o.Lights) == LightingPreset::LightKit);
   filter->SetImageSize(o.Width, o.Height);
   if (o.Camera.find(',') != std::string::npos)
   {

@@ -26,6 +26,9 @@ struct RenderOptions
   double MemoryLimit = 0;                 ///< megabytes a rank may use; 0: the available memory
   double Background[4] = { 0, 0, 0, 1 };
   bool EarlyRayTermination = false; ///< --early-termination on|off
+  bool Shading = false;             ///< --shading on|off
+  std::string Lights = "kit";       ///< --lights kit|headlight
+  double Ambient = 0, Diffuse = 1, Specular = 0, SpecularPower = 100; ///< ParaView's defaults
   bool Quiet = false, Help = false;
 };
 

@@ -402,6 +402,13 @@ int vtkHybridVolumeRenderer::RequestData(
     float(this->Background[2]), float(this->Background[3]) };
   hvr::Effects effects;
   effects.EarlyRayTermination = this->EarlyRayTermination;
+  effects.Shading.Enabled = this->Shade;
+  effects.Shading.Ambient = this->Ambient;
+  effects.Shading.Diffuse = this->Diffuse;
+  effects.Shading.Specular = this->Specular;
+  effects.Shading.SpecularPower = this->SpecularPower;
+  effects.Shading.Lights = hvr::MakeLights(
+    this->UseLightKit ? hvr::LightingPreset::LightKit : hvr::LightingPreset::Headlight);
   std::vector<hvr::RankFigures> all;
   hvr::Image image;
   ErrorTargetChoice choice;
@@ -645,6 +652,12 @@ void vtkHybridVolumeRenderer::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "IntegrationMode: " << this->IntegrationMode << "\n";
   os << indent << "ErrorTarget: " << this->ErrorTarget << "\n";
   os << indent << "EarlyRayTermination: " << this->EarlyRayTermination << "\n";
+  os << indent << "Shade: " << this->Shade << "\n";
+  os << indent << "Ambient: " << this->Ambient << "\n";
+  os << indent << "Diffuse: " << this->Diffuse << "\n";
+  os << indent << "Specular: " << this->Specular << "\n";
+  os << indent << "SpecularPower: " << this->SpecularPower << "\n";
+  os << indent << "UseLightKit: " << this->UseLightKit << "\n";
   os << indent << "ImageSize: " << this->ImageSize[0] << " " << this->ImageSize[1] << "\n";
   os << indent << "CameraMode: " << this->CameraMode << "\n";
   os << indent << "CameraPosition: " << this->CameraPosition[0] << " " << this->CameraPosition[1]

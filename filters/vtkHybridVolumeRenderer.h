@@ -143,6 +143,30 @@ public:
   ///@}
 
   ///@{
+  /// Gradient-based Blinn-Phong shading (hvr/Shading.h), as ParaView's volume representation's
+  /// Shade, Ambient, Diffuse, Specular and SpecularPower: each sample's colour c becomes
+  /// (Ambient + Diffuse sum |N.L|) c + Specular sum max(N.H, 0)^SpecularPower over the lights,
+  /// with N the cell's scalar gradient direction (two-sided). UseLightKit on: ParaView's default
+  /// light kit (vtkLightKit's defaults); off: one white headlight of intensity 1. Applies to both
+  /// integration modes. Defaults: Shade off, Ambient 0, Diffuse 1, Specular 0, SpecularPower
+  /// 100, UseLightKit on (ParaView's defaults).
+  vtkSetMacro(Shade, bool);
+  vtkGetMacro(Shade, bool);
+  vtkBooleanMacro(Shade, bool);
+  vtkSetClampMacro(Ambient, double, 0.0, 1.0);
+  vtkGetMacro(Ambient, double);
+  vtkSetClampMacro(Diffuse, double, 0.0, 1.0);
+  vtkGetMacro(Diffuse, double);
+  vtkSetClampMacro(Specular, double, 0.0, 1.0);
+  vtkGetMacro(Specular, double);
+  vtkSetClampMacro(SpecularPower, double, 0.0, 128.0);
+  vtkGetMacro(SpecularPower, double);
+  vtkSetMacro(UseLightKit, bool);
+  vtkGetMacro(UseLightKit, bool);
+  vtkBooleanMacro(UseLightKit, bool);
+  ///@}
+
+  ///@{
   /// Output image size in pixels. Default 512 x 512.
   vtkSetVector2Macro(ImageSize, int);
   vtkGetVector2Macro(ImageSize, int);
@@ -297,6 +321,12 @@ protected:
   int IntegrationMode = INTEGRATION_SAMPLED;
   double ErrorTarget = 0.0;
   bool EarlyRayTermination = false;
+  bool Shade = false;
+  double Ambient = 0.0;
+  double Diffuse = 1.0;
+  double Specular = 0.0;
+  double SpecularPower = 100.0;
+  bool UseLightKit = true;
   int ImageSize[2] = { 512, 512 };
   int CameraMode = CAMERA_MID_ZOOM;
   double CameraPosition[3] = { 0, 0, 1 };

@@ -130,6 +130,55 @@
         </Documentation>
       </IntVectorProperty>
 
+      <IntVectorProperty name="Shade" command="SetShade" number_of_elements="1"
+                         default_values="0">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          Gradient-based Blinn-Phong shading, as the Shade of ParaView's Volume representation:
+          each cell is lit according to the direction of the scalar's gradient in it, so the
+          surfaces inside the volume show their shape. A sample of colour c becomes
+          (Ambient + Diffuse x light) c + Specular x highlight, with two-sided lighting; a cell
+          of constant scalar has no gradient and keeps Ambient x c. Works with both integration
+          modes. Off by default: the image is then exactly the unshaded one.
+        </Documentation>
+      </IntVectorProperty>
+
+      <DoubleVectorProperty name="Ambient" command="SetAmbient" number_of_elements="1"
+                            default_values="0">
+        <DoubleRangeDomain name="range" min="0" max="1" />
+        <Documentation>Shading: the ambient coefficient (default 0, as ParaView's).</Documentation>
+      </DoubleVectorProperty>
+
+      <DoubleVectorProperty name="Diffuse" command="SetDiffuse" number_of_elements="1"
+                            default_values="1">
+        <DoubleRangeDomain name="range" min="0" max="1" />
+        <Documentation>Shading: the diffuse coefficient (default 1, as ParaView's).</Documentation>
+      </DoubleVectorProperty>
+
+      <DoubleVectorProperty name="Specular" command="SetSpecular" number_of_elements="1"
+                            default_values="0">
+        <DoubleRangeDomain name="range" min="0" max="1" />
+        <Documentation>Shading: the specular coefficient (default 0, as ParaView's).</Documentation>
+      </DoubleVectorProperty>
+
+      <DoubleVectorProperty name="SpecularPower" command="SetSpecularPower"
+                            number_of_elements="1" default_values="100">
+        <DoubleRangeDomain name="range" min="0" max="100" />
+        <Documentation>
+          Shading: the specular exponent; higher, smaller highlights (default 100, as ParaView's).
+        </Documentation>
+      </DoubleVectorProperty>
+
+      <IntVectorProperty name="UseLightKit" label="Light Kit" command="SetUseLightKit"
+                         number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          Shading: light with ParaView's default light kit (key, fill, two back lights and a
+          headlight, as the render view's Light Kit), or, off, with one white light at the eye.
+          On by default.
+        </Documentation>
+      </IntVectorProperty>
+
       <IntVectorProperty name="ImageSize" command="SetImageSize" number_of_elements="2"
                          default_values="512 512">
         <IntRangeDomain name="range" min="1 1" />

@@ -70,6 +70,37 @@
                          default_values="1">
         <BooleanDomain name="bool" />
       </IntVectorProperty>
+      <!-- ParaView's volume shading properties, under their names and with their defaults, so
+           that the volume representation's Shade, Ambient, Diffuse, Specular and Specular Power
+           (shared below) drive this one too. -->
+      <IntVectorProperty name="Shade" command="SetShade" number_of_elements="1"
+                         default_values="0">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          Gradient-based Blinn-Phong shading with ParaView's default light kit: each cell is lit
+          according to the direction of its scalar gradient (two-sided). Off by default.
+        </Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="Ambient" command="SetAmbient" number_of_elements="1"
+                            default_values="0.0">
+        <DoubleRangeDomain name="range" min="0" max="1" />
+        <Documentation>Shading: the ambient coefficient. Default 0.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="Diffuse" command="SetDiffuse" number_of_elements="1"
+                            default_values="1.0">
+        <DoubleRangeDomain name="range" min="0" max="1" />
+        <Documentation>Shading: the diffuse coefficient. Default 1.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="Specular" command="SetSpecular" number_of_elements="1"
+                            default_values="0.0">
+        <DoubleRangeDomain name="range" min="0" max="1" />
+        <Documentation>Shading: the specular coefficient. Default 0.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="SpecularPower" command="SetSpecularPower"
+                            number_of_elements="1" default_values="100.0">
+        <DoubleRangeDomain name="range" min="0" max="100" />
+        <Documentation>Shading: the specular exponent. Default 100.</Documentation>
+      </DoubleVectorProperty>
       <IntVectorProperty name="HVRSamplesPerRay" label="Samples Per Ray"
                          command="SetSamplesPerRay" number_of_elements="1"
                          default_values="1000">

@@ -1,18 +1,20 @@
 #!/usr/bin/python3
 # SPDX-FileCopyrightText: HVR developers
 # SPDX-License-Identifier: BSD-3-Clause
-"""make bench-effects: what early ray termination costs and saves, in one run.
+"""make bench-effects: what early ray termination and shading cost and save, in one run.
 
 The built-in head at each --size, with the almost-transparent and the nearly-opaque opacity
-presets, early ray termination off and on, renders interleaved so that a neighbour's load falls on
-all alike; each figure is the median of --repeats. It prints and writes (--output, JSON):
-- TotalSeconds, Samples and EarlyRayTerminationSeconds from hvr-render --timings;
+presets, with every effect off, early ray termination on, and shading on (--shading on, the light
+kit, Specular 0.3), renders interleaved so that a neighbour's load falls on all alike; each
+figure is the median of --repeats. It prints and writes (--output, JSON):
+- TotalSeconds, Samples, EarlyRayTerminationSeconds and ShadingSeconds from hvr-render --timings;
+- shading's cost: the time with it on over the time with it off;
 - the nearly-opaque render's speed-up over the almost-transparent one, termination on;
 - the largest difference termination makes to the image, in float and in 8-bit levels
   (hvraccuracy.read_rgba; the bound is 1e-4 of full scale a channel);
-- with --baseline BIN (another build's hvr-render, which has no termination), whether that
-  build's image is bit-identical to this one's with termination off, and the ratio of their
-  times: the cost of the option when it is off.
+- with --baseline BIN (another build's hvr-render, for instance one without an effect), whether
+  that build's image is bit-identical to this one's with every effect off, and the ratio of
+  their times: the cost of the effects when they are off.
 Not a test: it asserts nothing, it measures."""
 
 import argparse
@@ -31,19 +33,24 @@ import hvraccuracy  # noqa: E402
 PRESETS = ["almost-transparent", "nearly-opaque"]
 
 
-def render(binary, size, preset, termination, work, tag):
+# Each variant's hvr-render options ("off": every effect off, as the baseline build renders).
+VARIANTS = {"off": ["--early-termination", "off"], "on": ["--early-termination", "on"],
+            "shading": ["--shading", "on", "--specular", "0.3"], "baseline": []}
+
+
+def render(binary, size, preset, options, work, tag):
     raw = os.path.join(work, tag + ".raw")
     timings = os.path.join(work, tag + ".json")
     command = [binary, "--tf", preset, "--size", "%dx%d" % (size, size), "--quiet",
                "--output", os.path.join(work, tag + ".png"), "--output-raw", raw,
                "--timings", timings]
-    if termination is not None:
-        command += ["--early-termination", termination]
+    command += options
     subprocess.run(command, check=True, stdout=subprocess.DEVNULL)
     with open(timings) as f:
         figures = json.load(f)["per_rank"]
     return raw, {k: figures[k][0] for k in ("TotalSeconds", "Samples",
-                                           "EarlyRayTerminationSeconds") if k in figures}
+                                           "EarlyRayTerminationSeconds", "ShadingSeconds")
+            if k in figures}
 
 
 def main():
@@ -60,14 +67,13 @@ def main():
         for size in [int(s) for s in args.sizes.split(",")]:
             runs = {}
             images = {}
-            variants = [(p, t, binary) for p in PRESETS for t in ("off", "on")]
+            variants = [(p, t, binary) for p in PRESETS for t in ("off", "on", "shading")]
             if args.baseline:
                 variants += [(p, "baseline", args.baseline) for p in PRESETS]
             for repeat in range(args.repeats):
                 for preset, termination, program in variants:
                     tag = "%d-%s-%s-%d" % (size, preset, termination, repeat)
-                    raw, figures = render(program, size, preset,
-                                          None if termination == "baseline" else termination,
+                    raw, figures = render(program, size, preset, VARIANTS[termination],
                                           work, tag)
                     runs.setdefault((preset, termination), []).append(figures)
                     images[(preset, termination)] = hvraccuracy.read_rgba(raw, size, size)
@@ -77,7 +83,9 @@ def main():
                          "total_seconds": statistics.median(f["TotalSeconds"] for f in r),
                          "samples": r[0]["Samples"],
                          "termination_seconds": statistics.median(
-                             f.get("EarlyRayTerminationSeconds", 0.0) for f in r)}
+                             f.get("EarlyRayTerminationSeconds", 0.0) for f in r),
+                         "shading_seconds": statistics.median(
+                             f.get("ShadingSeconds", 0.0) for f in r)}
                 off = images[(preset, "off")]
                 image = images[(preset, termination)]
                 entry["max_difference_to_off"] = float(np.abs(image - off).max())
@@ -85,13 +93,13 @@ def main():
                     np.round(np.clip(image, 0, 1) * 255) - np.round(np.clip(off, 0, 1) * 255)).max())
                 entry["bit_identical_to_off"] = bool(np.array_equal(image, off))
                 results.append(entry)
-    print("%5s %-19s %-11s %9s %12s %11s %12s %6s %9s" % (
-        "size", "preset", "termination", "seconds", "samples", "termination", "max |diff|",
-        "8-bit", "identical"))
+    print("%5s %-19s %-11s %9s %12s %11s %9s %12s %6s %9s" % (
+        "size", "preset", "variant", "seconds", "samples", "termination", "shading",
+        "max |diff|", "8-bit", "identical"))
     for e in results:
-        print("%5d %-19s %-11s %9.3f %12.0f %11.3f %12.2e %6d %9s" % (
+        print("%5d %-19s %-11s %9.3f %12.0f %11.3f %9.3f %12.2e %6d %9s" % (
             e["size"], e["preset"], e["termination"], e["total_seconds"], e["samples"],
-            e["termination_seconds"], e["max_difference_to_off"],
+            e["termination_seconds"], e["shading_seconds"], e["max_difference_to_off"],
             e["max_difference_to_off_8bit"], "yes" if e["bit_identical_to_off"] else "no"))
     summary = []
     for size in sorted({e["size"] for e in results}):
@@ -103,7 +111,9 @@ def main():
                 "opaque_speedup_over_transparent_off":
                     t[("almost-transparent", "off")] / t[("nearly-opaque", "on")],
                 "transparent_cost_on_over_off":
-                    t[("almost-transparent", "on")] / t[("almost-transparent", "off")]}
+                    t[("almost-transparent", "on")] / t[("almost-transparent", "off")],
+                "shading_on_over_off": {
+                    p: t[(p, "shading")] / t[(p, "off")] for p in PRESETS}}
         if args.baseline:
             line["off_over_baseline"] = {
                 p: t[(p, "off")] / t[(p, "baseline")] for p in PRESETS}
@@ -113,6 +123,8 @@ def main():
               % (size, line["opaque_speedup_over_transparent_on"],
                  line["opaque_speedup_over_transparent_off"],
                  line["transparent_cost_on_over_off"]))
+        print("%d^2: shading on / off time: %s" % (size, ", ".join(
+            "%s %.3f" % (p, v) for p, v in line["shading_on_over_off"].items())))
         if args.baseline:
             print("%d^2: off / baseline time: %s" % (size, ", ".join(
                 "%s %.3f" % (p, v) for p, v in line["off_over_baseline"].items())))

@@ -13,6 +13,7 @@ add_library(hvrWorklets STATIC
   hvr/Render.cxx
   hvr/SampleCells.cxx
   hvr/SampleLattice.cxx
+  hvr/Shading.cxx
   hvr/ThresholdModel.cxx
   hvr/TetMesh.cxx
   hvr/TransferFunction.cxx

@@ -67,6 +67,31 @@ void vtkHVRVolumeRepresentation::SetNumberOfThreads(int threads)
   this->Mapper->GetHybridRenderer()->SetNumberOfThreads(threads);
 }
 
+void vtkHVRVolumeRepresentation::SetShade(bool shade)
+{
+  this->Mapper->GetHybridRenderer()->SetShade(shade);
+}
+
+void vtkHVRVolumeRepresentation::SetAmbient(double ambient)
+{
+  this->Mapper->GetHybridRenderer()->SetAmbient(ambient);
+}
+
+void vtkHVRVolumeRepresentation::SetDiffuse(double diffuse)
+{
+  this->Mapper->GetHybridRenderer()->SetDiffuse(diffuse);
+}
+
+void vtkHVRVolumeRepresentation::SetSpecular(double specular)
+{
+  this->Mapper->GetHybridRenderer()->SetSpecular(specular);
+}
+
+void vtkHVRVolumeRepresentation::SetSpecularPower(double power)
+{
+  this->Mapper->GetHybridRenderer()->SetSpecularPower(power);
+}
+
 void vtkHVRVolumeRepresentation::SetInteractiveImageReduction(int reduction)
 {
   this->Mapper->SetInteractiveImageReduction(reduction);

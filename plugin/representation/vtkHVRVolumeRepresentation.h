@@ -39,6 +39,17 @@ public:
   ///@}
 
   ///@{
+  /// Volume shading, under the names of ParaView's volume representations (its Shade, Ambient,
+  /// Diffuse, Specular and Specular Power): forwarded to the hybrid renderer, which lights with
+  /// ParaView's default light kit (vtkHybridVolumeRenderer::Shade). Defaults off, 0, 1, 0, 100.
+  void SetShade(bool shade);
+  void SetAmbient(double ambient);
+  void SetDiffuse(double diffuse);
+  void SetSpecular(double specular);
+  void SetSpecularPower(double power);
+  ///@}
+
+  ///@{
   /// Level of detail while the user interacts: image and samples-per-ray reductions (defaults
   /// 2 and 4).
   void SetInteractiveImageReduction(int reduction);

@@ -1,9 +1,11 @@
 // SPDX-FileCopyrightText: HVR developers
 // SPDX-License-Identifier: BSD-3-Clause
-// The effects a render may call for (hvr::Effects): early ray termination.
+// The effects a render may call for (hvr::Effects): early ray termination and shading.
 
 #include "TestMeshes.h"
 #include "TestRender.h"
+#include "hvr/Error.h"
+#include "hvr/Shading.h"
 
 #include <gtest/gtest.h>
 
@@ -121,4 +123,209 @@ TEST(EarlyRayTermination, TbbAndSerialGiveTheSameImage)
     &serialSamples, device::DeviceAdapter::Serial, 2, Terminating());
   EXPECT_EQ(test::MaxDifference(tbb, serial), 0.0);
   EXPECT_EQ(tbbSamples, serialSamples);
+}
+
+namespace
+{
+
+/// Shading with the given coefficients and lights.
+Effects Shaded(double ambient, double diffuse, double specular, double power,
+  LightingPreset lights = LightingPreset::LightKit)
+{
+  Effects effects;
+  effects.Shading.Enabled = true;
+  effects.Shading.Ambient = ambient;
+  effects.Shading.Diffuse = diffuse;
+  effects.Shading.Specular = specular;
+  effects.Shading.SpecularPower = power;
+  effects.Shading.Lights = MakeLights(lights);
+  return effects;
+}
+
+/// A linear field of gradient (1, 0.5, 0) on an unjittered cube grid, and a constant colour
+/// (0.8, 0.6, 0.4) and opacity over its range [-1.5, 1.5].
+TetMeshData LinearMesh()
+{
+  return test::MakeCubeGrid(6, -1.0, 1.0, [](double x, double y, double) { return x + 0.5 * y; });
+}
+
+TransferFunctionTable ConstantTable(double opacity)
+{
+  return TransferFunctionTable(
+    test::Constant(-1.5, 1.5, opacity, 0.8, 0.6, 0.4), -1.5f, 1.5f, 0.5);
+}
+
+} // namespace
+
+// The closed form (Shading.h): every cell has the normal N = (1, 0.5, 0) / |(1, 0.5, 0)|, and the
+// headlight lies along L = -Forward, so every sample of pixel (x, y) is shaded by the same
+// D = Ambient + Diffuse |N.L| and S = Specular max(N'.H, 0)^p (N' = N turned towards L,
+// H = (L + V) / |L + V|, V = -D(x, y) / |D(x, y)|). Compositing is linear in the colour, so the
+// shaded pixel is D C + S A of the unshaded pixel's premultiplied colour C and opacity A, in
+// both integration modes.
+TEST(Shading, HeadlightMatchesTheClosedFormBlinnPhong)
+{
+  const TetMeshData mesh = LinearMesh();
+  const SampleLattice lattice = Lattice();
+  const TransferFunctionTable table = ConstantTable(0.3);
+  const double ambient = 0.1, diffuse = 0.7, specular = 0.5, power = 20.0;
+  const Effects effects = Shaded(ambient, diffuse, specular, power, LightingPreset::Headlight);
+  const Vec3 n = Normalized(Vec3{ 1.0, 0.5, 0.0 });
+  const Vec3 light = -1.0 * lattice.Forward;
+  for (IntegrationMode integration : { IntegrationMode::Sampled, IntegrationMode::Exact })
+  {
+    const Image plain = test::RenderOnRanks(mesh, lattice, table, 8.0, integration);
+    const Image shaded = test::RenderOnRanks(
+      mesh, lattice, table, 8.0, integration, nullptr, device::DeviceAdapter::Tbb, 1, effects);
+    ASSERT_EQ(plain.Rgba.size(), shaded.Rgba.size());
+    int lit = 0;
+    double worst = 0;
+    for (int y = 0; y < lattice.Height; ++y)
+      for (int x = 0; x < lattice.Width; ++x)
+      {
+        const float* p = &plain.Rgba[4 * (std::size_t(y) * lattice.Width + x)];
+        const float* s = &shaded.Rgba[4 * (std::size_t(y) * lattice.Width + x)];
+        const Vec3 view = Normalized(-1.0 * lattice.RayDirection(x, y));
+        const double nl = Dot(n, light);
+        const Vec3 facing = (nl < 0 ? -1.0 : 1.0) * n;
+        const double nh = Dot(facing, Normalized(light + view));
+        const double d = ambient + diffuse * std::fabs(nl);
+        const double highlight = specular * std::pow(std::max(nh, 0.0), power);
+        for (int c = 0; c < 3; ++c)
+          worst = std::max(worst, std::fabs(s[c] - (d * p[c] + highlight * p[3])));
+        EXPECT_EQ(s[3], p[3]); // shading leaves the opacity alone
+        lit += p[3] > 0.1f;
+      }
+    EXPECT_LE(worst, 2e-6) << (integration == IntegrationMode::Exact ? "exact" : "sampled");
+    EXPECT_GT(lit, lattice.Width * lattice.Height / 4); // the cube covers much of the image
+  }
+}
+
+// A constant field has no gradient: every sample keeps Ambient times its colour, whatever the
+// lights (VTK's volume mappers give a zero gradient the ambient term alone).
+TEST(Shading, ConstantFieldGetsTheAmbientTermAlone)
+{
+  const TetMeshData mesh = test::MakeCubeGrid(6, -1.0, 1.0, [](double, double, double) { return 0.25; }, 0.2);
+  const SampleLattice lattice = Lattice();
+  const TransferFunctionTable table(test::Constant(-1.5, 1.5, 0.3, 0.8, 0.6, 0.4), -1.5f, 1.5f, 0.5);
+  for (IntegrationMode integration : { IntegrationMode::Sampled, IntegrationMode::Exact })
+  {
+    const Image plain = test::RenderOnRanks(mesh, lattice, table, 8.0, integration);
+    const Image shaded = test::RenderOnRanks(mesh, lattice, table, 8.0, integration, nullptr,
+      device::DeviceAdapter::Tbb, 1, Shaded(0.25, 1.0, 1.0, 10.0));
+    double worst = 0, sum = 0;
+    for (std::size_t i = 0; i < plain.Rgba.size(); ++i)
+    {
+      const double expected = i % 4 == 3 ? plain.Rgba[i] : 0.25 * plain.Rgba[i];
+      worst = std::max(worst, std::fabs(shaded.Rgba[i] - expected));
+      sum += plain.Rgba[i];
+    }
+    EXPECT_LE(worst, 1e-6);
+    EXPECT_GT(sum, 100.0);
+  }
+}
+
+// Ambient 1, Diffuse 0, Specular 0 make every factor exactly c' = 1 c + 0: the shaded path,
+// records, factors and all, must give the unshaded image bit for bit (and so must shading off
+// with any coefficients), with and without early ray termination, in both modes.
+TEST(Shading, UnitFactorsGiveTheUnshadedImageBitForBit)
+{
+  const TetMeshData mesh = Mesh();
+  const SampleLattice lattice = Lattice();
+  const TransferFunctionTable table(
+    TransferFunction::MakePreset(OpacityPreset::Dense, -1.0, 2.0), -1.f, 2.f, 0.02);
+  Effects off = Shaded(0.3, 0.2, 0.9, 5.0);
+  off.Shading.Enabled = false;
+  for (IntegrationMode integration : { IntegrationMode::Sampled, IntegrationMode::Exact })
+    for (bool terminate : { false, true })
+      for (double threshold : { Infinity, 8.0 })
+      {
+        Effects unit = Shaded(1.0, 0.0, 0.0, 100.0);
+        unit.EarlyRayTermination = terminate;
+        Effects plainEffects;
+        plainEffects.EarlyRayTermination = terminate;
+        off.EarlyRayTermination = terminate;
+        const Image plain = test::RenderOnRanks(mesh, lattice, table, threshold, integration,
+          nullptr, device::DeviceAdapter::Tbb, 2, plainEffects);
+        const Image shaded = test::RenderOnRanks(mesh, lattice, table, threshold, integration,
+          nullptr, device::DeviceAdapter::Tbb, 2, unit);
+        const Image disabled = test::RenderOnRanks(mesh, lattice, table, threshold, integration,
+          nullptr, device::DeviceAdapter::Tbb, 2, off);
+        ASSERT_GT(test::Sum(plain), 10.0);
+        EXPECT_TRUE(plain.Rgba == shaded.Rgba) << "terminate " << terminate << " threshold "
+                                              << threshold << " exact "
+                                              << (integration == IntegrationMode::Exact);
+        EXPECT_TRUE(plain.Rgba == disabled.Rgba);
+      }
+}
+
+// Shading is a property of each cell-pixel pair, so it does not depend on which path sampled
+// the cell: object order = image order = hybrid, 1 rank = 3 ranks (to the 1e-5 of the unshaded
+// Modes test, UnitTestRenderer), TBB = Serial bit for bit; and it does change the image.
+TEST(Shading, ModesRanksAndDevicesAgree)
+{
+  const TetMeshData mesh = Mesh();
+  const SampleLattice lattice = Lattice();
+  const TransferFunctionTable table(
+    TransferFunction::MakePreset(OpacityPreset::Dense, -1.0, 2.0), -1.f, 2.f, 0.02);
+  const Effects effects = Shaded(0.1, 0.8, 0.4, 30.0);
+  for (IntegrationMode integration : { IntegrationMode::Sampled, IntegrationMode::Exact })
+  {
+    const char* name = integration == IntegrationMode::Exact ? "exact" : "sampled";
+    const Image reference = test::RenderOnRanks(mesh, lattice, table, Infinity, integration,
+      nullptr, device::DeviceAdapter::Tbb, 1, effects);
+    const Image plain = test::RenderOnRanks(mesh, lattice, table, Infinity, integration);
+    EXPECT_GT(test::MaxDifference(reference, plain), 0.05) << name;
+    for (int ranks : { 1, 3 })
+      for (double threshold : { Infinity, 1.0, 8.0 })
+      {
+        const Image image = test::RenderOnRanks(mesh, lattice, table, threshold, integration,
+          nullptr, device::DeviceAdapter::Tbb, ranks, effects);
+        EXPECT_LE(test::MaxDifference(image, reference), 1e-5)
+          << name << ", " << ranks << " ranks, threshold " << threshold;
+      }
+    const Image tbb = test::RenderOnRanks(mesh, lattice, table, 8.0, integration, nullptr,
+      device::DeviceAdapter::Tbb, 2, effects);
+    const Image serial = test::RenderOnRanks(mesh, lattice, table, 8.0, integration, nullptr,
+      device::DeviceAdapter::Serial, 2, effects);
+    EXPECT_EQ(test::MaxDifference(tbb, serial), 0.0) << name;
+  }
+}
+
+// The factors of one sample by hand: a normal along the headlight gives Ambient + Diffuse and,
+// seen along the light, a highlight of Specular; the opposite normal the same (two-sided).
+TEST(Shading, FactorsOfANormalFacingTheHeadlight)
+{
+  const SampleLattice lattice = Lattice();
+  ShadingParameters parameters;
+  parameters.Enabled = true;
+  parameters.Ambient = 0.2;
+  parameters.Diffuse = 0.5;
+  parameters.Specular = 0.25;
+  parameters.SpecularPower = 7;
+  parameters.Lights = MakeLights(LightingPreset::Headlight);
+  const WorldLights lights(parameters, lattice);
+  const Vec3 towardsEye = -1.0 * lattice.Forward;
+  for (double sign : { 1.0, -1.0 })
+  {
+    const ShadingFactors f = lights.Factors(sign * towardsEye, towardsEye);
+    for (int c = 0; c < 3; ++c)
+    {
+      EXPECT_NEAR(f.Diffuse[c], 0.7, 1e-6);
+      EXPECT_NEAR(f.Specular[c], 0.25, 1e-6);
+    }
+  }
+  // At 45 degrees to the light (and to H, which is L when the eye looks along the light):
+  // N.L = N.H = cos 45 degrees.
+  const ShadingFactors side =
+    lights.Factors(Normalized(towardsEye + lattice.Right), towardsEye);
+  EXPECT_NEAR(side.Diffuse[0], 0.2 + 0.5 * std::sqrt(0.5), 1e-6);
+  EXPECT_NEAR(side.Specular[0], 0.25 * std::pow(std::sqrt(0.5), 7.0), 1e-6);
+  EXPECT_THROW(
+    [&] {
+      ShadingParameters bad = parameters;
+      bad.Specular = -1;
+      bad.Validate();
+    }(),
+    Error);
 }

@@ -7,7 +7,9 @@
 //   C += (1 - A) a_in c_in,   A += (1 - A) a_in,
 // where the sample opacity is corrected for the distance between samples on this pixel's ray,
 // a_in = 1 - (1 - a)^(Step |D| / UnitDistance) = 1 - 2^(log2(1 - a) Step |D| / UnitDistance).
-// Runs that come out fully transparent carry nothing and are not emitted.
+// Runs that come out fully transparent carry nothing and are not emitted. With shading
+// (Shaded), each sample's colour is first shaded by its cell-pixel pair's factors (Shading.h),
+// c' = Diffuse c + Specular a channel; the opacity is not changed.
 
 #include "PartialComposite.h"
 #include "PixelWindow.h"
@@ -40,6 +42,13 @@ struct BuildPartialComposites
     this->Build<Step::All>(local, out);
   }
 
+  /// operator() with each sample's colour shaded by the buffer's Factors (through its
+  /// ShadingIndex).
+  void Shaded(int local, std::vector<PartialComposite>& out) const
+  {
+    this->Build<Step::All, true>(local, out);
+  }
+
   /// How far Build goes, for hvr-bench-core's breakdown of the time on the same samples (the
   /// renderer builds them all): the runs alone (one partial composite a run, colour zero), the
   /// runs and the transfer-function lookups (colour the sum of the looked-up values), or all.
@@ -50,7 +59,7 @@ struct BuildPartialComposites
     All
   };
 
-  template <Step Upto>
+  template <Step Upto, bool Shade = false>
   void Build(int local, std::vector<PartialComposite>& out) const
   {
     const int first = this->Buffer.First[local];
@@ -98,6 +107,19 @@ struct BuildPartialComposites
         const int n = end - chunk + 1 < Chunk ? end - chunk + 1 : Chunk;
         float cr[Chunk], cg[Chunk], cb[Chunk], power[Chunk];
         this->Table.LookupRun(column + chunk, n, cr, cg, cb, power);
+        if (Shade)
+        {
+          const std::int32_t* pair =
+            &this->Buffer.ShadingIndex[std::size_t(local) * l.SamplesPerRay + chunk];
+          const ShadingFactors* factors = this->Buffer.Factors.data();
+          for (int j = 0; j < n; ++j)
+          {
+            const ShadingFactors& s = factors[pair[j]];
+            cr[j] = cr[j] * s.Diffuse[0] + s.Specular[0];
+            cg[j] = cg[j] * s.Diffuse[1] + s.Specular[1];
+            cb[j] = cb[j] * s.Diffuse[2] + s.Specular[2];
+          }
+        }
         if (Upto == Step::Lookup)
         {
           for (int j = 0; j < n; ++j)

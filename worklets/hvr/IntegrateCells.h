@@ -141,6 +141,13 @@ struct IntegrateCells
         p.Start = l.GlobalIndex(pixel, IntervalOf(enter));
         p.End = l.GlobalIndex(pixel, IntervalOf(leave));
         this->Out.push_back(p);
+        if (this->Records)
+        {
+          ShadingRecord record;
+          CellNormal(f, g, record.Normal);
+          record.Local = (y - this->Tile.Y0) * this->Tile.Width() + (x - this->Tile.X0);
+          this->Records->push_back(record);
+        }
         ++segments;
       }
     return segments;
@@ -335,6 +342,9 @@ struct IntegrateCells
   const TransferFunctionTable& Table;
   PixelWindow Tile;
   std::vector<PartialComposite>& Out;
+  /// Shading (Effects::Shading): when set, one record with the cell's normal for every partial
+  /// composite appended to Out, in the same order. Null: no shading.
+  std::vector<ShadingRecord>* Records = nullptr;
 };
 
 } // namespace worklet

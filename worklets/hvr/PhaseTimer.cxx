@@ -9,7 +9,7 @@ namespace hvr
 
 const char* const RankFigures::Names[RankFigures::Count] = { "AssessSeconds",
   "ObjectOrderSamplingSeconds", "PartialCompositeSeconds", "EarlyRayTerminationSeconds",
-  "ExchangeSeconds",
+  "ShadingSeconds", "ExchangeSeconds",
   "ImageOrderSamplingSeconds", "CompositingSeconds", "GatherSeconds", "TotalSeconds",
   "SmallCells", "LargeCells", "CulledCells", "ReceivedCells", "LargeCellsSent", "Samples",
   "PartialCompositesProduced", "PartialCompositesSent", "PartialCompositesReceived", "BytesSent",

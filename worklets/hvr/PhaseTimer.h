@@ -31,6 +31,7 @@ struct RankFigures
     ObjectOrderSamplingSeconds,
     PartialCompositeSeconds,
     EarlyRayTerminationSeconds, ///< ordering cells and following opacity (0 with it off)
+    ShadingSeconds, ///< each cell-pixel pair's Blinn-Phong factors (0 with shading off)
     ExchangeSeconds,
     ImageOrderSamplingSeconds,
     CompositingSeconds,

@@ -193,6 +193,10 @@ void RecordFigures(const std::vector<RankWork>& work, PhaseTimer& timer)
       w.ObjectOrder.EarlyRayTerminationSeconds);
     timer.Move(int(i), F::ImageOrderSamplingSeconds, F::EarlyRayTerminationSeconds,
       w.ImageOrder.EarlyRayTerminationSeconds);
+    timer.Move(int(i), F::ObjectOrderSamplingSeconds, F::ShadingSeconds,
+      w.ObjectOrder.ShadingSeconds);
+    timer.Move(int(i), F::ImageOrderSamplingSeconds, F::ShadingSeconds,
+      w.ImageOrder.ShadingSeconds);
     f.Values[F::Samples] = double(w.ObjectOrder.Samples + w.ImageOrder.Samples);
     f.Values[F::PartialCompositesProduced] =
       double(w.ObjectOrder.PartialComposites + w.ImageOrder.PartialComposites);

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <memory>
 #include <mutex>
 
 namespace hvr
@@ -33,39 +34,68 @@ TileSampleBuffer& ThreadBuffer()
 struct TileTimes
 {
   std::uint64_t Samples = 0;
-  double Sampling = 0, Partials = 0, Termination = 0;
+  double Sampling = 0, Partials = 0, Termination = 0, Shading = 0;
 };
+
+/// Shading: the factors of every cell-pixel pair the tile's sampling recorded.
+void ComputeShadingFactors(const WorldLights& lights, const SampleLattice& lattice,
+  const PixelWindow& tile, TileSampleBuffer& buffer)
+{
+  buffer.Factors.resize(buffer.Records.size());
+  for (std::size_t i = 0; i < buffer.Records.size(); ++i)
+    buffer.Factors[i] =
+      lights.Factors(buffer.Records[i], lattice, tile.X0, tile.Y0, tile.Width());
+}
 
 // The hot loop of every pass: sample one tile's cells, then build its partial composites. Built
 // twice, for AVX2 and for the baseline, and chosen when the library loads (GCC function
 // multi-versioning; flatten inlines the worklets into each build). The sample fill loop and the
 // powers-of-two loop vectorise, with the same operations in the same order on every element, so
-// both builds give the same numbers.
+// both builds give the same numbers. lights: null without shading, which then runs the very
+// loops it ran before shading existed.
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
 __attribute__((target_clones("avx2", "default"), flatten))
 #endif
 TileTimes SampleTile(const TetMesh& mesh, const std::uint32_t* cells, std::size_t count,
   const CellFootprint* footprints, const SampleLattice& lattice,
   const TransferFunctionTable& table, const PixelWindow& tile, TileSampleBuffer& buffer,
-  std::vector<PartialComposite>& out)
+  std::vector<PartialComposite>& out, const WorldLights* lights)
 {
   TileTimes times;
   buffer.Prepare(TileSize * TileSize, lattice.SamplesPerRay);
   const Clock::time_point t0 = Clock::now();
   const worklet::SampleCells sample(mesh, lattice, tile, buffer);
-  for (std::size_t p = 0; p < count; ++p)
+  if (lights)
   {
-    const CellFootprint& f = footprints[cells[p]];
-    times.Samples += sample(cells[p], f.X0, f.X1, f.Y0, f.Y1);
+    buffer.PrepareShading();
+    for (std::size_t p = 0; p < count; ++p)
+    {
+      const CellFootprint& f = footprints[cells[p]];
+      times.Samples += sample.Shaded(cells[p], f.X0, f.X1, f.Y0, f.Y1);
+    }
   }
+  else
+    for (std::size_t p = 0; p < count; ++p)
+    {
+      const CellFootprint& f = footprints[cells[p]];
+      times.Samples += sample(cells[p], f.X0, f.X1, f.Y0, f.Y1);
+    }
   const Clock::time_point t1 = Clock::now();
+  if (lights)
+    ComputeShadingFactors(*lights, lattice, tile, buffer);
+  const Clock::time_point t2 = Clock::now();
   const worklet::BuildPartialComposites build(lattice, table, tile, buffer);
   const int pixels = tile.Width() * tile.Height();
-  for (int local = 0; local < pixels; ++local)
-    build(local, out);
+  if (lights)
+    for (int local = 0; local < pixels; ++local)
+      build.Shaded(local, out);
+  else
+    for (int local = 0; local < pixels; ++local)
+      build(local, out);
   buffer.Clear(pixels);
   times.Sampling = Seconds(t0, t1);
-  times.Partials = Seconds(t1, Clock::now());
+  times.Shading = Seconds(t1, t2);
+  times.Partials = Seconds(t2, Clock::now());
   return times;
 }
 
@@ -120,7 +150,7 @@ __attribute__((target_clones("avx2", "default"), flatten))
 TileTimes TerminatedSampleTile(const TetMesh& mesh, const std::uint32_t* cells,
   std::size_t count, const CellFootprint* footprints, const SampleLattice& lattice,
   const TransferFunctionTable& table, const float* leastOpacity, const PixelWindow& tile,
-  TileSampleBuffer& buffer, std::vector<PartialComposite>& out)
+  TileSampleBuffer& buffer, std::vector<PartialComposite>& out, const WorldLights* lights)
 {
   TileTimes times;
   const int spr = lattice.SamplesPerRay;
@@ -158,8 +188,13 @@ TileTimes TerminatedSampleTile(const TetMesh& mesh, const std::uint32_t* cells,
 
   const Clock::time_point t1 = Clock::now();
   termination += Seconds(t0, t1);
-  worklet::SampleCells sample(mesh, lattice, tile, buffer);
-  sample.Stops = stop;
+  worklet::SampleCells sampler(mesh, lattice, tile, buffer);
+  sampler.Stops = stop;
+  if (lights)
+    buffer.PrepareShading();
+  auto sample = [&](std::size_t cell, int x0, int x1, int y0, int y1) {
+    return lights ? sampler.Shaded(cell, x0, x1, y0, y1) : sampler(cell, x0, x1, y0, y1);
+  };
   // Slabs of a few dozen cells: following the rays after each costs a pass over the tile's
   // pixels, small against sampling that many cells.
   const std::size_t slab = std::max<std::size_t>(64, count / 32);
@@ -252,30 +287,56 @@ TileTimes TerminatedSampleTile(const TetMesh& mesh, const std::uint32_t* cells,
   }
   const Clock::time_point t3 = Clock::now();
   termination += Seconds(t2, t3);
+  if (lights)
+    ComputeShadingFactors(*lights, lattice, tile, buffer);
+  const Clock::time_point t4 = Clock::now();
   const worklet::BuildPartialComposites build(lattice, table, tile, buffer);
   for (int local = 0; local < pixels; ++local)
-    build(local, out);
+    if (lights)
+      build.Shaded(local, out);
+    else
+      build(local, out);
   buffer.Clear(pixels);
-  times.Partials = Seconds(t3, Clock::now());
+  times.Shading = Seconds(t3, t4);
+  times.Partials = Seconds(t4, Clock::now());
   times.Termination = termination;
   return times;
 }
 
 // The exact mode's counterpart of SampleTile: one partial composite a cell-pixel segment, no
-// sample buffer.
+// sample buffer. With shading, each segment's factors are constant, so its integrated colour C
+// and opacity A become Diffuse C + Specular A (Shading.h).
 TileTimes IntegrateTile(const TetMesh& mesh, const std::uint32_t* cells, std::size_t count,
   const CellFootprint* footprints, const SampleLattice& keys, const TransferFunctionTable& table,
-  const PixelWindow& tile, std::vector<PartialComposite>& out)
+  const PixelWindow& tile, std::vector<PartialComposite>& out, const WorldLights* lights)
 {
   TileTimes times;
   const Clock::time_point t0 = Clock::now();
-  const worklet::IntegrateCells integrate(mesh, keys, table, tile, out);
+  const std::size_t before = out.size();
+  std::vector<ShadingRecord> records;
+  worklet::IntegrateCells integrate(mesh, keys, table, tile, out);
+  if (lights)
+    integrate.Records = &records;
   for (std::size_t p = 0; p < count; ++p)
   {
     const CellFootprint& f = footprints[cells[p]];
     times.Samples += integrate(cells[p], f.X0, f.X1, f.Y0, f.Y1);
   }
-  times.Sampling = Seconds(t0, Clock::now());
+  const Clock::time_point t1 = Clock::now();
+  times.Sampling = Seconds(t0, t1);
+  if (lights)
+  {
+    for (std::size_t i = 0; i < records.size(); ++i)
+    {
+      const ShadingFactors s =
+        lights->Factors(records[i], keys, tile.X0, tile.Y0, tile.Width());
+      PartialComposite& p = out[before + i];
+      p.R = p.R * s.Diffuse[0] + s.Specular[0] * p.A;
+      p.G = p.G * s.Diffuse[1] + s.Specular[1] * p.A;
+      p.B = p.B * s.Diffuse[2] + s.Specular[2] * p.A;
+    }
+    times.Shading = Seconds(t1, Clock::now());
+  }
   return times;
 }
 } // namespace
@@ -353,13 +414,20 @@ std::vector<PartialComposite> SampleCellsInWindow(const device::Invoker& invoker
 
   const std::vector<float> leastOpacity =
     effects.EarlyRayTermination ? LeastOpacity(table) : std::vector<float>();
+  std::unique_ptr<WorldLights> worldLights;
+  if (effects.Shading.Enabled)
+  {
+    effects.Shading.Validate();
+    worldLights.reset(new WorldLights(effects.Shading, lattice));
+  }
+  const WorldLights* lights = worldLights.get();
 
   // Sample and build partial composites one tile at a time, each in its thread's buffer.
   const std::size_t work = occupied.size();
   std::vector<std::vector<PartialComposite>> tilePartials(work);
   std::vector<std::uint64_t> tileSamples(work, 0);
   std::vector<double> tileSamplingTime(work, 0), tilePartialTime(work, 0),
-    tileTerminationTime(work, 0);
+    tileTerminationTime(work, 0), tileShadingTime(work, 0);
   std::atomic<std::size_t> done{ 0 };
   std::mutex progressMutex;
   invoker(work, [&](std::size_t b) {
@@ -371,17 +439,18 @@ std::vector<PartialComposite> SampleCellsInWindow(const device::Invoker& invoker
     tile.Y1 = std::min(tile.Y0 + TileSize, window.Y1);
     const TileTimes times = integration == IntegrationMode::Exact
       ? IntegrateTile(mesh, cellOfPair.data() + tileStart[t], tileStart[t + 1] - tileStart[t],
-          footprints, lattice, table, tile, tilePartials[b])
+          footprints, lattice, table, tile, tilePartials[b], lights)
       : effects.EarlyRayTermination
       ? TerminatedSampleTile(mesh, cellOfPair.data() + tileStart[t],
           tileStart[t + 1] - tileStart[t], footprints, lattice, table, leastOpacity.data(), tile,
-          ThreadBuffer(), tilePartials[b])
+          ThreadBuffer(), tilePartials[b], lights)
       : SampleTile(mesh, cellOfPair.data() + tileStart[t], tileStart[t + 1] - tileStart[t],
-          footprints, lattice, table, tile, ThreadBuffer(), tilePartials[b]);
+          footprints, lattice, table, tile, ThreadBuffer(), tilePartials[b], lights);
     tileSamples[b] = times.Samples;
     tileSamplingTime[b] = times.Sampling;
     tilePartialTime[b] = times.Partials;
     tileTerminationTime[b] = times.Termination;
+    tileShadingTime[b] = times.Shading;
     const std::size_t finished = ++done;
     if (progress && (finished % 64 == 0 || finished == work))
     {
@@ -400,21 +469,23 @@ std::vector<PartialComposite> SampleCellsInWindow(const device::Invoker& invoker
     std::vector<PartialComposite>().swap(tilePartials[b]);
   }, 1);
 
-  double sampling = 0, building = 0, terminating = 0;
+  double sampling = 0, building = 0, terminating = 0, shading = 0;
   for (std::size_t b = 0; b < work; ++b)
   {
     counters.Samples += tileSamples[b];
     sampling += tileSamplingTime[b];
     building += tilePartialTime[b];
     terminating += tileTerminationTime[b];
+    shading += tileShadingTime[b];
   }
   counters.PartialComposites += partials.size();
   // The steps interleave tile by tile; split the pass's wall time by their thread time.
   const double wall = Seconds(begin, Clock::now());
-  const double busy = sampling + building + terminating;
+  const double busy = sampling + building + terminating + shading;
   counters.SamplingSeconds += busy > 0 ? wall * sampling / busy : wall;
   counters.PartialCompositeSeconds += busy > 0 ? wall * building / busy : 0;
   counters.EarlyRayTerminationSeconds += busy > 0 ? wall * terminating / busy : 0;
+  counters.ShadingSeconds += busy > 0 ? wall * shading / busy : 0;
   return partials;
 }
 

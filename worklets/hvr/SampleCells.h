@@ -20,6 +20,7 @@
 
 #include "PixelWindow.h"
 #include "SampleLattice.h"
+#include "Shading.h"
 #include "TetMesh.h"
 #include "TileSampleBuffer.h"
 
@@ -102,11 +103,20 @@ struct SampleCells
     return this->Sample<true>(tet, x0, x1, y0, y1);
   }
 
+  /// operator() with shading (Effects::Shading): also writes, for every sample, the index of its
+  /// cell-pixel pair in the buffer's Records (ShadingIndex), and appends a record with the
+  /// cell's normal for every pair that wrote a sample. The buffer must be PrepareShading'd.
+  std::uint64_t Shaded(std::size_t tet, int x0, int x1, int y0, int y1) const
+  {
+    return this->Sample<true, true>(tet, x0, x1, y0, y1);
+  }
+
   /// operator() with Interpolate true. With Interpolate false it does the lattice search alone
   /// (the ray-interval bounds, the depth index ranges and the ownership tests) and writes no
   /// value but the First and Last of each pixel, so that hvr-bench-core can time the search and
-  /// the interpolation apart on the same cells; the renderer never uses it.
-  template <bool Interpolate>
+  /// the interpolation apart on the same cells; the renderer never uses it. Shade: see Shaded
+  /// (a template argument, so that the unshaded pass runs the code it ran before shading).
+  template <bool Interpolate, bool Shade = false>
   std::uint64_t Sample(std::size_t tet, int x0, int x1, int y0, int y1) const
   {
     const SampleLattice& l = this->Lattice;
@@ -115,6 +125,9 @@ struct SampleCells
     double a[4];
     if (!TetrahedronFrame(this->Mesh, tet, l.Eye, v, f, g, a))
       return 0; // a flat tetrahedron owns no volume, hence no sample
+    ShadingRecord record{};
+    if (Shade)
+      CellNormal(f, g, record.Normal);
 
     x0 = std::max(x0, this->Tile.X0);
     x1 = std::min(x1, this->Tile.X1 - 1);
@@ -179,6 +192,9 @@ struct SampleCells
         if (this->Stops && this->Stops[local] <= k1)
           k1 = this->Stops[local] - 1;
         float* column = &this->Buffer.Values[std::size_t(local) * spr];
+        std::int32_t* pair =
+          Shade ? &this->Buffer.ShadingIndex[std::size_t(local) * spr] : nullptr;
+        const std::int32_t recordIndex = Shade ? std::int32_t(this->Buffer.Records.size()) : 0;
         int first = std::numeric_limits<int>::max(), last = -1;
         int k = k0;
         for (; k <= k1 && !(l.Depth(k) > inner0); ++k)
@@ -186,6 +202,8 @@ struct SampleCells
           {
             if (Interpolate)
               column[k] = float(fa + l.Depth(k) * fb);
+            if (Shade)
+              pair[k] = recordIndex;
             first = std::min(first, k);
             last = k;
             ++written;
@@ -211,6 +229,9 @@ struct SampleCells
             column[k] = float(fa + (near + (k + 0.5) * step) * fb);
         else
           k = stop > k ? stop : k;
+        if (Shade)
+          for (int j = middle; j < k; ++j)
+            pair[j] = recordIndex;
         if (k > middle)
         {
           first = std::min(first, middle);
@@ -222,6 +243,8 @@ struct SampleCells
           {
             if (Interpolate)
               column[k] = float(fa + l.Depth(k) * fb);
+            if (Shade)
+              pair[k] = recordIndex;
             first = std::min(first, k);
             last = k;
             ++written;
@@ -230,6 +253,11 @@ struct SampleCells
         {
           this->Buffer.First[local] = std::min(this->Buffer.First[local], first);
           this->Buffer.Last[local] = std::max(this->Buffer.Last[local], last);
+          if (Shade)
+          {
+            record.Local = local;
+            this->Buffer.Records.push_back(record);
+          }
         }
       }
     }
@@ -299,9 +327,12 @@ struct SamplingCounters
   /// wall time of the pass spent on early ray termination: ordering the cells and following the
   /// opacity along the rays (0 with it off)
   double EarlyRayTerminationSeconds = 0;
+  /// wall time of the pass spent computing each cell-pixel pair's shading factors (0 with
+  /// shading off; applying them, a multiply-add a sample, is part of building partials)
+  double ShadingSeconds = 0;
 };
 
-/// The effects a render may call for. Both are off by default, and a pass with both off runs
+/// The effects a render may call for. All are off by default, and a pass with all off runs
 /// the very code it ran before they existed.
 struct Effects
 {
@@ -310,6 +341,9 @@ struct Effects
   /// cells together are at least as opaque as one pass's own, so the light that is lost is at
   /// most TerminationTransmittance of the pixel's colour and opacity.
   bool EarlyRayTermination = false;
+  /// Gradient-based Blinn-Phong shading (Shading.h), in both integration modes. Off
+  /// (Shading.Enabled false) by default.
+  ShadingParameters Shading;
 };
 
 /// Early ray termination stops a ray where the transmittance of the cells already sampled drops

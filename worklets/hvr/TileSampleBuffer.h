@@ -4,6 +4,8 @@
 
 // The sample buffer of one image tile, which SampleCells fills and BuildPartialComposites reads.
 
+#include "Shading.h"
+
 #include <algorithm>
 #include <cstdint>
 #include <limits>
@@ -22,6 +24,12 @@ struct TileSampleBuffer
   int SamplesPerRay = 0;
   std::vector<float> Values;
   std::vector<std::int32_t> First, Last;
+  /// With shading on only (PrepareShading; empty otherwise): for every sample written, the index
+  /// of its cell-pixel pair in Records, and after the pairs' factors are computed, the factors
+  /// of each pair in Factors. Read only where Values is not NaN, so never cleared.
+  std::vector<std::int32_t> ShadingIndex;
+  std::vector<ShadingRecord> Records;
+  std::vector<ShadingFactors> Factors;
 
   void Prepare(int pixels, int samplesPerRay)
   {
@@ -32,6 +40,15 @@ struct TileSampleBuffer
     this->Values.assign(std::size_t(pixels) * samplesPerRay, std::numeric_limits<float>::quiet_NaN());
     this->First.assign(pixels, std::numeric_limits<std::int32_t>::max());
     this->Last.assign(pixels, -1);
+  }
+
+  /// Sizes ShadingIndex to Values (after Prepare).
+  void PrepareShading()
+  {
+    if (this->ShadingIndex.size() != this->Values.size())
+      this->ShadingIndex.assign(this->Values.size(), 0);
+    this->Records.clear();
+    this->Factors.clear();
   }
 
   void Clear(int pixels)
