@@ -148,7 +148,7 @@ hvr_plugin_test(RepresentationGui.Runs TestRepresentation.py --paraview ${HVR_PA
   --xvfb-run ${HVR_XVFB_RUN} --run-gui)
 set_tests_properties(RepresentationGui.Runs PROPERTIES FIXTURES_SETUP hvr_representation_gui)
 foreach (check IN ITEMS MatchesHvrRender:matches-hvr-render FollowsTheCamera:follows-camera
-    ColorMapEditRerenders:color-map-edit ProgressClimbsToOne:progress
+    ColorMapEditRerenders:color-map-edit ShadeMatchesHvrRender:shade ProgressClimbsToOne:progress
     DepthCompositingMatchesClosedForm:depth-compositing)
   string(REPLACE ":" ";" check "${check}")
   list(GET check 0 name)

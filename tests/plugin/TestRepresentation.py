@@ -6,6 +6,8 @@ its screenshots:
   matches-hvr-render  disk_out_ref at a set camera equals hvr-render at that camera (8-bit);
   follows-camera      after the camera turns the image changes, and equals hvr-render there;
   color-map-edit      an edit of the opacity function's proxy re-renders, as hvr-render does;
+  shade               Shade on (with Specular 0.3) changes the image, to hvr-render's with
+                      --shading on --specular 0.3 (ParaView's light kit);
   progress            each render reports progress climbing from 0 to 1;
   depth-compositing   a slab of constant colour c and opacity cut by an opaque plane: in front
                       of the plane C = c a(d) + (1 - a(d)) C_plane, a(d) = 1 - (1 - a0)^(d / u),
@@ -39,16 +41,16 @@ def record(args):
     return hvrtest.read_timings(os.path.join(args.workdir, "representation.json"))
 
 
-def hvr_render_png(args, name, rec):
+def hvr_render_png(args, name, rec, extra=()):
     """hvr-render's picture of the GUI's scene name: its camera, size, transfer function and
-    unit distance, over the view's opaque black background."""
+    unit distance, over the view's opaque black background; extra: more options."""
     out = os.path.join(args.workdir, name + "_cli.png")
     hvrtest.run([args.hvr_render, "--input", os.path.join(args.data_dir, "disk_out_ref.ex2"),
                  "--array", "Temp", "--size", "%dx%d" % tuple(rec["size"]),
                  "--samples-per-ray", "250", "--tf", os.path.join(args.workdir, name + ".json"),
                  "--unit-distance", "%.17g" % rec["unit_distance"],
                  "--camera", ",".join("%.17g" % v for v in rec[name]),
-                 "--background", "0,0,0,1", "--output", out, "--quiet"],
+                 "--background", "0,0,0,1", "--output", out, "--quiet"] + list(extra),
                 hvrtest.environment(args))
     return read_png(out)
 
@@ -64,10 +66,11 @@ def assert_same_png(got, expected, what, tolerance=1.0):
         raise AssertionError("%s: images differ by %g > %g" % (what, difference, tolerance))
 
 
-def check_matches(args, name):
+def check_matches(args, name, extra=()):
     rec = record(args)
     got = read_png(os.path.join(args.workdir, name + ".png"))
-    assert_same_png(got, hvr_render_png(args, name, rec), "HVR Volume (%s) vs hvr-render" % name)
+    assert_same_png(got, hvr_render_png(args, name, rec, extra),
+                    "HVR Volume (%s) vs hvr-render" % name)
     return got
 
 
@@ -134,7 +137,7 @@ def main():
     p.add_argument("--xvfb-run", required=True)
     p.add_argument("--run-gui", action="store_true")
     p.add_argument("--check", choices=["matches-hvr-render", "follows-camera", "color-map-edit",
-                                       "progress", "depth-compositing"])
+                                       "shade", "progress", "depth-compositing"])
     args = hvrtest.setup(p.parse_args(), clean=p.parse_args().run_gui)
     if args.run_gui:
         run_gui(args)
@@ -146,6 +149,9 @@ def main():
     elif args.check == "color-map-edit":
         check_changed(args, "turned", "edited", "editing the opacity function's proxy")
         check_matches(args, "edited")
+    elif args.check == "shade":
+        check_changed(args, "edited", "shaded", "turning Shade on")
+        check_matches(args, "shaded", ["--shading", "on", "--specular", "0.3"])
     elif args.check == "progress":
         check_progress(args)
     elif args.check == "depth-compositing":

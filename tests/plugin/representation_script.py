@@ -4,7 +4,7 @@
 # TestRepresentation.py. It shows disk_out_ref as HVR Volume, the way a user picks it from the
 # Representation menu, coloured by Temp with the array's own colour map and opacity function,
 # takes screenshots at a set camera, after a turn of the camera, and after an edit of the
-# opacity function through its proxy, then a slab of constant colour and opacity cut by an
+# opacity function through its proxy, with Shade on, then a slab of constant colour and opacity cut by an
 # opaque plane, with and without the volume. It writes the screenshots, the transfer
 # functions (ParaView's export), the cameras and the unit distances for TestRepresentation.py.
 import os
@@ -59,7 +59,7 @@ def main():
     camera.Azimuth(40)
     camera.Elevation(25)
     Render(view)
-    for name in ("first", "turned", "edited"):
+    for name in ("first", "turned", "edited", "shaded"):
         if name == "turned":
             camera.Azimuth(70)
             camera.Elevation(-30)
@@ -68,6 +68,10 @@ def main():
             low, high = colors.RGBPoints[0], colors.RGBPoints[-4]
             opacity.Points = [low, 0.0, 0.5, 0.0, low + 0.6 * (high - low), 0.05, 0.5, 0.0,
                               high, 0.5, 0.5, 0.0]
+        if name == "shaded":
+            # ParaView's own shading properties, as the Volume representation has them.
+            display.Shade = 1
+            display.Specular = 0.3
         Render(view)
         shot(view, name)
         record[name] = camera_of(view)

@@ -128,15 +128,15 @@ struct WorldLights
       {
         const double nl = Dot(n, light.Direction);
         const double side = nl < 0.0 ? -1.0 : 1.0; // two-sided: the normal faces the light
+        for (int c = 0; c < 3; ++c)
+          diffuse[c] += light.Color[c] * side * nl;
+        if (this->Specular == 0.0)
+          continue; // ParaView's default: no highlight to compute
         const Vec3 half = Normalized(light.Direction + v);
         const double nh = side * Dot(n, half);
-        const double highlight =
-          nh > 0.0 && this->Specular != 0.0 ? std::pow(nh, this->SpecularPower) : 0.0;
+        const double highlight = nh > 0.0 ? std::pow(nh, this->SpecularPower) : 0.0;
         for (int c = 0; c < 3; ++c)
-        {
-          diffuse[c] += light.Color[c] * side * nl;
           specular[c] += light.Color[c] * highlight;
-        }
       }
     ShadingFactors f;
     for (int c = 0; c < 3; ++c)
