@@ -196,6 +196,11 @@
         </ShareProperties>
         <ExposedProperties>
           <PropertyGroup label="HVR Volume">
+            <!-- Shade: ParaView 5.11's unstructured and structured grid representations have
+                 none (their Volume does not shade); on image data the Volume's Shade, shared
+                 above, is the one in the panel. Ambient, Diffuse, Specular and Specular Power
+                 are the Lighting group's, shared from the surface. -->
+            <Property name="Shade" />
             <Property name="HVRSamplesPerRay" panel_visibility="advanced" />
             <Property name="HVRErrorTarget" panel_visibility="advanced" />
             <Property name="HVRMode" panel_visibility="advanced" />
@@ -266,6 +271,11 @@
         </ShareProperties>
         <ExposedProperties>
           <PropertyGroup label="HVR Volume">
+            <!-- Shade: ParaView 5.11's unstructured and structured grid representations have
+                 none (their Volume does not shade); on image data the Volume's Shade, shared
+                 above, is the one in the panel. Ambient, Diffuse, Specular and Specular Power
+                 are the Lighting group's, shared from the surface. -->
+            <Property name="Shade" />
             <Property name="HVRSamplesPerRay" panel_visibility="advanced" />
             <Property name="HVRErrorTarget" panel_visibility="advanced" />
             <Property name="HVRMode" panel_visibility="advanced" />
