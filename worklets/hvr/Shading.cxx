@@ -40,8 +40,8 @@ std::vector<DirectionalLight> MakeLights(LightingPreset preset)
     return { CameraLight(0, 0, 1.0, white) };
   }
   // vtkLightKit's warmth table (a piecewise-linear function over 64 entries on [0, 1]) at the
-  // default warmths 0.6 (key), 0.4 (fill) and 0.5 (back and head); tests/plugin checks them
-  // against vtkLightKit itself.
+  // default warmths 0.6 (key), 0.4 (fill) and 0.5 (back and head), as vtkLightKit's
+  // GetKeyLightColor, GetFillLightColor, GetBackLightColor and GetHeadLightColor return them.
   const double key[3] = { 1.0, 0.97232, 0.90222 };
   const double fill[3] = { 0.90824, 0.93314, 1.0 };
   const double neutral[3] = { 0.9998, 0.9998, 0.9998 };
