@@ -70,6 +70,37 @@
                          default_values="1">
         <BooleanDomain name="bool" />
       </IntVectorProperty>
+      <!-- ParaView's volume shading properties, under their names and with their defaults, so
+           that the volume representation's Shade, Ambient, Diffuse, Specular and Specular Power
+           (shared below) drive this one too. -->
+      <IntVectorProperty name="Shade" command="SetShade" number_of_elements="1"
+                         default_values="0">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          Gradient-based Blinn-Phong shading with ParaView's default light kit: each cell is lit
+          according to the direction of its scalar gradient (two-sided). Off by default.
+        </Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="Ambient" command="SetAmbient" number_of_elements="1"
+                            default_values="0.0">
+        <DoubleRangeDomain name="range" min="0" max="1" />
+        <Documentation>Shading: the ambient coefficient. Default 0.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="Diffuse" command="SetDiffuse" number_of_elements="1"
+                            default_values="1.0">
+        <DoubleRangeDomain name="range" min="0" max="1" />
+        <Documentation>Shading: the diffuse coefficient. Default 1.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="Specular" command="SetSpecular" number_of_elements="1"
+                            default_values="0.0">
+        <DoubleRangeDomain name="range" min="0" max="1" />
+        <Documentation>Shading: the specular coefficient. Default 0.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="SpecularPower" command="SetSpecularPower"
+                            number_of_elements="1" default_values="100.0">
+        <DoubleRangeDomain name="range" min="0" max="100" />
+        <Documentation>Shading: the specular exponent. Default 100.</Documentation>
+      </DoubleVectorProperty>
       <IntVectorProperty name="HVRSamplesPerRay" label="Samples Per Ray"
                          command="SetSamplesPerRay" number_of_elements="1"
                          default_values="1000">
@@ -165,6 +196,11 @@
         </ShareProperties>
         <ExposedProperties>
           <PropertyGroup label="HVR Volume">
+            <!-- Shade: ParaView 5.11's unstructured and structured grid representations have
+                 none (their Volume does not shade); on image data the Volume's Shade, shared
+                 above, is the one in the panel. Ambient, Diffuse, Specular and Specular Power
+                 are the Lighting group's, shared from the surface. -->
+            <Property name="Shade" />
             <Property name="HVRSamplesPerRay" panel_visibility="advanced" />
             <Property name="HVRErrorTarget" panel_visibility="advanced" />
             <Property name="HVRMode" panel_visibility="advanced" />
@@ -235,6 +271,11 @@
         </ShareProperties>
         <ExposedProperties>
           <PropertyGroup label="HVR Volume">
+            <!-- Shade: ParaView 5.11's unstructured and structured grid representations have
+                 none (their Volume does not shade); on image data the Volume's Shade, shared
+                 above, is the one in the panel. Ambient, Diffuse, Specular and Specular Power
+                 are the Lighting group's, shared from the surface. -->
+            <Property name="Shade" />
             <Property name="HVRSamplesPerRay" panel_visibility="advanced" />
             <Property name="HVRErrorTarget" panel_visibility="advanced" />
             <Property name="HVRMode" panel_visibility="advanced" />

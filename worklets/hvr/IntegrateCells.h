@@ -145,6 +145,13 @@ struct IntegrateCells
         p.Start = l.GlobalIndex(pixel, IntervalOf(enter));
         p.End = l.GlobalIndex(pixel, IntervalOf(leave));
         this->Out.push_back(p);
+        if (this->Records)
+        {
+          ShadingRecord record;
+          CellNormal(f, g, record.Normal);
+          record.Local = (y - this->Tile.Y0) * this->Tile.Width() + (x - this->Tile.X0);
+          this->Records->push_back(record);
+        }
         ++segments;
       }
     return segments;
@@ -342,6 +349,9 @@ struct IntegrateCells
   /// Early ray termination (SampleCells.cxx): for each pixel of the tile, the first key interval
   /// in which no segment may start. Null: every segment is integrated.
   const std::int32_t* Stops = nullptr;
+  /// Shading (Effects::Shading): when set, one record with the cell's normal for every partial
+  /// composite appended to Out, in the same order. Null: no shading.
+  std::vector<ShadingRecord>* Records = nullptr;
 };
 
 } // namespace worklet
