@@ -107,28 +107,41 @@ struct ExchangeBound
 {
   std::vector<double> SentPartials, SentRecords; ///< for each local rank
   std::vector<double> Incoming;
+  int Columns;
+  std::vector<int> ColumnStarts, RowStarts; ///< Columns + 1 and Rows + 1 pixel edges
 
   ExchangeBound(const ImageTiling& tiling, int localRanks)
     : SentPartials(localRanks, 0.0)
     , SentRecords(localRanks, 0.0)
     , Incoming(3 * std::size_t(tiling.Count()), 0.0)
+    , Columns(tiling.Columns)
   {
+    // The tiles' edges, once: a search of them costs less than ImageTiling's divisions, for
+    // every cell of every frame.
+    for (int c = 0; c <= tiling.Columns; ++c)
+      this->ColumnStarts.push_back(tiling.ColumnStart(c));
+    for (int r = 0; r <= tiling.Rows; ++r)
+      this->RowStarts.push_back(tiling.RowStart(r));
   }
 
   /// Adds local rank i's cells (its assessment and cell lists, phase 1).
-  void Add(int i, const RankWork& w, const ImageTiling& tiling)
+  void Add(int i, const RankWork& w)
   {
     const CellFootprint* footprints = w.Assessment.Footprints.data();
+    // The part of starts holding v: starts[p] <= v < starts[p + 1].
+    auto part = [](const std::vector<int>& starts, int v) {
+      return int(std::upper_bound(starts.begin() + 1, starts.end() - 1, v) - starts.begin()) - 1;
+    };
     auto overlaps = [&](const CellFootprint& f, auto&& each) {
-      for (int r = tiling.RowOf(f.Y0); r <= tiling.RowOf(f.Y1); ++r)
-        for (int c = tiling.ColumnOf(f.X0); c <= tiling.ColumnOf(f.X1); ++c)
+      const int c0 = part(this->ColumnStarts, f.X0), c1 = part(this->ColumnStarts, f.X1);
+      const int r0 = part(this->RowStarts, f.Y0), r1 = part(this->RowStarts, f.Y1);
+      for (int r = r0; r <= r1; ++r)
+        for (int c = c0; c <= c1; ++c)
         {
-          const int t = r * tiling.Columns + c;
-          const PixelWindow tile = tiling.Tile(t);
-          const double inside =
-            double(std::min(f.X1 + 1, tile.X1) - std::max(f.X0, tile.X0)) *
-            double(std::min(f.Y1 + 1, tile.Y1) - std::max(f.Y0, tile.Y0));
-          each(std::size_t(t), inside);
+          const double inside = double(std::min(f.X1 + 1, this->ColumnStarts[c + 1]) -
+                                  std::max(f.X0, this->ColumnStarts[c])) *
+            double(std::min(f.Y1 + 1, this->RowStarts[r + 1]) - std::max(f.Y0, this->RowStarts[r]));
+          each(std::size_t(r) * this->Columns + c, inside);
         }
     };
     for (std::uint32_t cell : w.Small)
@@ -263,7 +276,7 @@ Image Render(Ranks& ranks, const device::Invoker& invoker, const std::vector<Tet
   ExchangeBound bound(tiling, ranks.LocalCount());
   timer.ForEachRank(F::AssessSeconds, 0.05, [&](int i) {
     ListCells(invoker, threshold, choose, work[i], local[i]);
-    bound.Add(i, work[i], tiling);
+    bound.Add(i, work[i]);
   });
   timer.Together(F::AssessSeconds, 0.05, [&] { ranks.SumOverProcesses(bound.Incoming); }, false);
   timer.ForEachRank(F::AssessSeconds, 0.05, [&](int i) {
