@@ -170,6 +170,27 @@ std::vector<std::uint32_t> FrontToBack(const device::Invoker& invoker, const Tet
   return ordered;
 }
 
+/// Early ray termination: the bounding box of the pixels of footprint f inside tile whose stop
+/// (stop, one a pixel of the tile) lies behind index front, the pixels a cell whose samples start
+/// at front still reaches; empty (X0 > X1) when every one has stopped.
+CellFootprint RunningBox(
+  const CellFootprint& f, const PixelWindow& tile, const std::int32_t* stop, int front)
+{
+  const int x0 = std::max(f.X0, tile.X0), x1 = std::min(f.X1, tile.X1 - 1);
+  const int y0 = std::max(f.Y0, tile.Y0), y1 = std::min(f.Y1, tile.Y1 - 1);
+  CellFootprint box{ x1 + 1, x0 - 1, y1 + 1, y0 - 1 };
+  for (int y = y0; y <= y1; ++y)
+    for (int x = x0; x <= x1; ++x)
+      if (stop[(y - tile.Y0) * tile.Width() + (x - tile.X0)] > front)
+      {
+        box.X0 = std::min(box.X0, x);
+        box.X1 = std::max(box.X1, x);
+        box.Y0 = std::min(box.Y0, y);
+        box.Y1 = std::max(box.Y1, y);
+      }
+  return box;
+}
+
 /// Early ray termination within one tile (Effects::EarlyRayTermination). The tile's cells come
 /// front to back by their nearest depth (FrontToBack, nearest) and are sampled in slabs. After a
 /// slab, every sample in front of the next cell's nearest depth that this tile's cells own is in
@@ -247,20 +268,9 @@ TileTimes TerminatedSampleTile(const TetMesh& mesh, const std::uint32_t* cells,
       }
       // Sample only the box of the footprint's pixels that have not stopped in front of the
       // cell (and skip the cell when there are none).
-      const int x0 = std::max(f.X0, tile.X0), x1 = std::min(f.X1, tile.X1 - 1);
-      const int y0 = std::max(f.Y0, tile.Y0), y1 = std::min(f.Y1, tile.Y1 - 1);
-      int bx0 = x1 + 1, bx1 = x0 - 1, by0 = y1 + 1, by1 = y0 - 1;
-      for (int y = y0; y <= y1; ++y)
-        for (int x = x0; x <= x1; ++x)
-          if (stop[(y - tile.Y0) * width + (x - tile.X0)] > front)
-          {
-            bx0 = std::min(bx0, x);
-            bx1 = std::max(bx1, x);
-            by0 = std::min(by0, y);
-            by1 = std::max(by1, y);
-          }
-      if (bx0 <= bx1)
-        times.Samples += sample(cell, bx0, bx1, by0, by1);
+      const CellFootprint box = RunningBox(f, tile, stop, front);
+      if (box.X0 <= box.X1)
+        times.Samples += sample(cell, box.X0, box.X1, box.Y0, box.Y1);
     }
     const Clock::time_point s1 = Clock::now();
     times.Sampling += Seconds(s0, s1);
@@ -461,20 +471,9 @@ TileTimes TerminatedIntegrateTile(const TetMesh& mesh, const std::uint32_t* cell
       }
       // Integrate only over the box of the footprint's pixels that have not stopped in front of
       // the cell (and skip the cell when there are none).
-      const int x0 = std::max(f.X0, tile.X0), x1 = std::min(f.X1, tile.X1 - 1);
-      const int y0 = std::max(f.Y0, tile.Y0), y1 = std::min(f.Y1, tile.Y1 - 1);
-      int bx0 = x1 + 1, bx1 = x0 - 1, by0 = y1 + 1, by1 = y0 - 1;
-      for (int y = y0; y <= y1; ++y)
-        for (int x = x0; x <= x1; ++x)
-          if (stop[(y - tile.Y0) * width + (x - tile.X0)] > first)
-          {
-            bx0 = std::min(bx0, x);
-            bx1 = std::max(bx1, x);
-            by0 = std::min(by0, y);
-            by1 = std::max(by1, y);
-          }
-      if (bx0 <= bx1)
-        times.Samples += integrate(cell, bx0, bx1, by0, by1);
+      const CellFootprint box = RunningBox(f, tile, stop, first);
+      if (box.X0 <= box.X1)
+        times.Samples += integrate(cell, box.X0, box.X1, box.Y0, box.Y1);
     }
     const Clock::time_point s1 = Clock::now();
     times.Sampling += Seconds(s0, s1);
