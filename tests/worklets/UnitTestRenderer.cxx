@@ -16,9 +16,12 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
+#include <vector>
 
 using namespace hvr;
 
@@ -446,5 +449,112 @@ TEST(Memory, TheBudgetCoversWhatARankReceivesAsWellAsWhatItSends)
     }
     else
       EXPECT_NO_THROW(render(threshold, sent + 1, figures));
+  }
+}
+
+// Every pixel lies in the tile its owner has, and a box's overlaps with the tiles count each of
+// its pixels once, for images wider and narrower than the tile grid.
+TEST(ImageTiling, EveryPixelInOneTileAndEveryBoxCountedOnce)
+{
+  std::mt19937 rng(7);
+  for (const auto& [width, height, ranks] :
+    std::vector<std::array<int, 3>>{ { 64, 32, 2 }, { 100, 37, 6 }, { 5, 3, 7 }, { 3, 2, 16 },
+      { 512, 512, 3072 }, { 1, 1, 1 } })
+  {
+    const ImageTiling tiling(width, height, ranks);
+    SCOPED_TRACE(std::to_string(width) + "x" + std::to_string(height) + " on " +
+      std::to_string(ranks));
+    std::vector<int> owner(std::size_t(width) * height, -1);
+    for (int t = 0; t < tiling.Count(); ++t)
+    {
+      const PixelWindow w = tiling.Tile(t);
+      for (int y = w.Y0; y < w.Y1; ++y)
+        for (int x = w.X0; x < w.X1; ++x)
+        {
+          EXPECT_EQ(owner[std::size_t(y) * width + x], -1) << "pixel in two tiles";
+          owner[std::size_t(y) * width + x] = t;
+        }
+    }
+    for (int y = 0; y < height; ++y)
+      for (int x = 0; x < width; ++x)
+        ASSERT_EQ(tiling.Owner(x, y), owner[std::size_t(y) * width + x]) << x << ", " << y;
+    for (int box = 0; box < 200; ++box)
+    {
+      int x0 = int(rng() % width), x1 = int(rng() % width);
+      int y0 = int(rng() % height), y1 = int(rng() % height);
+      if (x1 < x0)
+        std::swap(x0, x1);
+      if (y1 < y0)
+        std::swap(y0, y1);
+      std::vector<double> expected(tiling.Count(), 0.0), counted(tiling.Count(), 0.0);
+      for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x)
+          expected[owner[std::size_t(y) * width + x]] += 1;
+      tiling.ForEachOverlap(x0, x1, y0, y1, [&](int t, double pixels) {
+        EXPECT_GT(pixels, 0.0);
+        counted[t] += pixels;
+      });
+      ASSERT_EQ(counted, expected);
+    }
+  }
+}
+
+// The assessment with each point projected once gives every cell the footprint, estimate and
+// class that projecting its own four vertices gives, for every camera preset, the inside one
+// (cells straddling the first plane) included.
+TEST(Assessment, PointsProjectedOnceGiveEveryCellsOwnFootprint)
+{
+  const TetMeshData data = test::MakeCubeGrid(10, -1.0, 1.0,
+    [](double x, double y, double z) { return x * y + z; }, 0.2);
+  const TetMesh mesh = data.View();
+  const double bounds[6] = { -1, 1, -1, 1, -1, 1 };
+  const TransferFunction f = TransferFunction::MakePreset(OpacityPreset::Middle, -2.0, 2.0);
+  const TransferFunctionTable table(f, -2.f, 2.f, 0.05);
+  for (const CameraPreset preset : { CameraPreset::ZoomOut, CameraPreset::MidZoom,
+         CameraPreset::ZoomIn, CameraPreset::Inside })
+  {
+    const SampleLattice lattice =
+      SampleLattice::Make(MakePresetCamera(preset, bounds), 97, 61, 300, bounds);
+    const std::size_t n = mesh.NumberOfTets;
+    std::vector<CellFootprint> footprints[2];
+    std::vector<CellClass> classes[2];
+    std::vector<float> estimates[2];
+    std::vector<double> projected(3 * mesh.NumberOfPoints);
+    for (std::size_t i = 0; i < mesh.NumberOfPoints; ++i)
+      lattice.Project(mesh.Point(std::int64_t(i)), projected[3 * i], projected[3 * i + 1],
+        projected[3 * i + 2]);
+    for (int way = 0; way < 2; ++way)
+    {
+      footprints[way].resize(n);
+      classes[way].resize(n);
+      estimates[way].resize(n);
+      worklet::AssessCells assess(mesh, lattice, table, 64.0, footprints[way].data(),
+        classes[way].data(), estimates[way].data());
+      if (way == 1)
+        assess.Projected = projected.data();
+      for (std::size_t t = 0; t < n; ++t)
+        assess(t);
+    }
+    std::size_t visible = 0, straddling = 0;
+    for (std::size_t t = 0; t < n; ++t)
+    {
+      double zmin = HUGE_VAL, zmax = -HUGE_VAL;
+      for (int i = 0; i < 4; ++i)
+      {
+        zmin = std::min(zmin, projected[3 * mesh.Connectivity[4 * t + i] + 2]);
+        zmax = std::max(zmax, projected[3 * mesh.Connectivity[4 * t + i] + 2]);
+      }
+      straddling += zmin < lattice.Near && zmax >= lattice.Near;
+      ASSERT_EQ(footprints[0][t].X0, footprints[1][t].X0) << t;
+      ASSERT_EQ(footprints[0][t].X1, footprints[1][t].X1) << t;
+      ASSERT_EQ(footprints[0][t].Y0, footprints[1][t].Y0) << t;
+      ASSERT_EQ(footprints[0][t].Y1, footprints[1][t].Y1) << t;
+      ASSERT_EQ(estimates[0][t], estimates[1][t]) << t;
+      ASSERT_EQ(classes[0][t], classes[1][t]) << t;
+      visible += classes[0][t] != CellClass::Culled;
+    }
+    EXPECT_GT(visible, n / 20) << "the camera sees the grid";
+    if (preset == CameraPreset::Inside)
+      EXPECT_GT(straddling, 0u) << "the inside camera has cells across its first plane";
   }
 }

@@ -21,9 +21,21 @@ CellAssessment AssessAllCells(const device::Invoker& invoker, const TetMesh& mes
   result.Footprints.resize(n);
   result.Classes.resize(n);
   result.Estimates.resize(n);
-  invoker(n,
-    worklet::AssessCells(mesh, lattice, table, threshold, result.Footprints.data(),
-      result.Classes.data(), result.Estimates.data(), exact));
+  worklet::AssessCells assess(mesh, lattice, table, threshold, result.Footprints.data(),
+    result.Classes.data(), result.Estimates.data(), exact);
+  // Each point projected once where the cells share their points (a mesh's cells use each point
+  // several times); not where a rank's cells use few of the points it holds.
+  device::UninitializedVector<double> projected;
+  if (mesh.NumberOfPoints <= 4 * n)
+  {
+    projected.resize(3 * mesh.NumberOfPoints);
+    invoker(mesh.NumberOfPoints, [&](std::size_t i) {
+      double* p = &projected[3 * i];
+      lattice.Project(mesh.Point(std::int64_t(i)), p[0], p[1], p[2]);
+    });
+    assess.Projected = projected.data();
+  }
+  invoker(n, assess);
   for (CellClass c : result.Classes)
   {
     result.SmallCells += c == CellClass::Small;

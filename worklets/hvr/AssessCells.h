@@ -58,36 +58,60 @@ struct AssessCells
     double xmin = HUGE_VAL, xmax = -HUGE_VAL, ymin = HUGE_VAL, ymax = -HUGE_VAL;
     double zmin = HUGE_VAL, zmax = -HUGE_VAL;
     const std::int64_t* c = this->Mesh.Connectivity + 4 * tet;
-    Vec3 v[4];
-    double z[4];
-    for (int i = 0; i < 4; ++i)
-    {
-      v[i] = this->Mesh.Point(c[i]);
-      z[i] = Dot(v[i] - l.Eye, l.Forward);
-      zmin = Min(zmin, z[i]);
-      zmax = Max(zmax, z[i]);
-    }
-    auto cover = [&](const Vec3& p) {
-      double px, py, depth;
-      l.Project(p, px, py, depth);
+    auto cover = [&](double px, double py) {
       xmin = Min(xmin, px);
       xmax = Max(xmax, px);
       ymin = Min(ymin, py);
       ymax = Max(ymax, py);
     };
-    // No sample lies nearer than the lattice's first plane, so the footprint is that of the part
-    // of the cell beyond it: the vertices beyond, and where edges cross the plane. This keeps a
-    // cell that straddles the eye (camera inside the data) from covering the whole image.
-    for (int i = 0; i < 4; ++i)
+    bool beyond = false; // every vertex at or beyond the first plane, projected already
+    if (this->Projected)
     {
-      if (z[i] >= l.Near)
-        cover(v[i]);
-      for (int j = i + 1; j < 4; ++j)
-        if ((z[i] < l.Near) != (z[j] < l.Near))
-        {
-          const double t = (l.Near - z[i]) / (z[j] - z[i]);
-          cover(v[i] + t * (v[j] - v[i]));
-        }
+      beyond = true;
+      for (int i = 0; i < 4; ++i)
+      {
+        const double* p = this->Projected + 3 * c[i];
+        zmin = Min(zmin, p[2]);
+        zmax = Max(zmax, p[2]);
+        beyond = beyond && p[2] >= l.Near;
+      }
+      if (beyond)
+        for (int i = 0; i < 4; ++i)
+          cover(this->Projected[3 * c[i]], this->Projected[3 * c[i] + 1]);
+      else
+        zmin = HUGE_VAL, zmax = -HUGE_VAL;
+    }
+    if (!beyond)
+    {
+      Vec3 v[4];
+      double z[4];
+      for (int i = 0; i < 4; ++i)
+      {
+        v[i] = this->Mesh.Point(c[i]);
+        z[i] = Dot(v[i] - l.Eye, l.Forward);
+        zmin = Min(zmin, z[i]);
+        zmax = Max(zmax, z[i]);
+      }
+      auto project = [&](const Vec3& p) {
+        double px, py, depth;
+        l.Project(p, px, py, depth);
+        cover(px, py);
+      };
+      // No sample lies nearer than the lattice's first plane, so the footprint is that of the
+      // part of the cell beyond it: the vertices beyond, and where edges cross the plane. This
+      // keeps a cell that straddles the eye (camera inside the data) from covering the whole
+      // image.
+      for (int i = 0; i < 4; ++i)
+      {
+        if (z[i] >= l.Near)
+          project(v[i]);
+        for (int j = i + 1; j < 4; ++j)
+          if ((z[i] < l.Near) != (z[j] < l.Near))
+          {
+            const double t = (l.Near - z[i]) / (z[j] - z[i]);
+            project(v[i] + t * (v[j] - v[i]));
+          }
+      }
     }
     CellFootprint f{ 0, -1, 0, -1 };
     if (zmax >= l.Near)
@@ -131,6 +155,11 @@ struct AssessCells
   CellClass* Classes;
   float* Estimates;
   bool Exact; ///< the integration mode is exact: no cell is culled for missing every plane
+  /// Optional: each point's projection (x and y in pixels, view depth), as
+  /// SampleLattice::Project gives it, three doubles a point. A vertex is shared by many cells, so
+  /// projecting each point once costs less than projecting every cell's four vertices; the
+  /// footprints and estimates are the same either way.
+  const double* Projected = nullptr;
 };
 
 } // namespace worklet

@@ -37,10 +37,7 @@ std::vector<PartialComposite> PackPartials(const std::vector<PartialComposite>& 
 template <typename Visit>
 void ForEachOwner(const ImageTiling& tiling, const CellFootprint& f, Visit&& visit)
 {
-  for (int r = tiling.RowOf(f.Y0); r <= tiling.RowOf(f.Y1); ++r)
-    for (int c = tiling.ColumnOf(f.X0); c <= tiling.ColumnOf(f.X1); ++c)
-      if (!tiling.Tile(r * tiling.Columns + c).Empty())
-        visit(r * tiling.Columns + c);
+  tiling.ForEachOverlap(f.X0, f.X1, f.Y0, f.Y1, [&](int tile, double) { visit(tile); });
 }
 
 /// Every large cell, once for each rank whose tile its footprint overlaps, grouped by rank, in

@@ -10,8 +10,10 @@
 
 #include "PixelWindow.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 namespace hvr
 {
@@ -31,6 +33,10 @@ struct ImageTiling
         break;
       }
     this->Columns = ranks / this->Rows;
+    for (int c = 0; c <= this->Columns; ++c)
+      this->ColumnEdges.push_back(int(std::int64_t(c) * this->Width / this->Columns));
+    for (int r = 0; r <= this->Rows; ++r)
+      this->RowEdges.push_back(int(std::int64_t(r) * this->Height / this->Rows));
   }
 
   int Count() const { return this->Columns * this->Rows; }
@@ -42,25 +48,47 @@ struct ImageTiling
   }
 
   /// The tile column holding pixel column x, and the tile row holding pixel row y.
-  int ColumnOf(int x) const { return Find(x, this->Columns, this->Width); }
-  int RowOf(int y) const { return Find(y, this->Rows, this->Height); }
+  int ColumnOf(int x) const { return Part(this->ColumnEdges, x); }
+  int RowOf(int y) const { return Part(this->RowEdges, y); }
 
   /// The rank owning pixel (x, y).
   int Owner(int x, int y) const { return this->RowOf(y) * this->Columns + this->ColumnOf(x); }
 
-  int ColumnStart(int c) const { return int(std::int64_t(c) * this->Width / this->Columns); }
-  int RowStart(int r) const { return int(std::int64_t(r) * this->Height / this->Rows); }
+  int ColumnStart(int c) const { return this->ColumnEdges[c]; }
+  int RowStart(int r) const { return this->RowEdges[r]; }
+
+  /// Calls each(tile, pixels) for every tile that the pixel box [x0, x1] x [y0, y1] (inside the
+  /// image, not empty) overlaps, with the number of the box's pixels in that tile (empty tiles,
+  /// which no pixel is in, are passed over). The assessment's footprints go through here on
+  /// every frame, so it searches the edges rather than dividing.
+  template <typename Each>
+  void ForEachOverlap(int x0, int x1, int y0, int y1, Each&& each) const
+  {
+    const int c0 = this->ColumnOf(x0), c1 = this->ColumnOf(x1);
+    const int r0 = this->RowOf(y0), r1 = this->RowOf(y1);
+    for (int r = r0; r <= r1; ++r)
+    {
+      const int rows = std::min(y1 + 1, this->RowEdges[r + 1]) - std::max(y0, this->RowEdges[r]);
+      if (rows <= 0)
+        continue;
+      for (int c = c0; c <= c1; ++c)
+      {
+        const int columns =
+          std::min(x1 + 1, this->ColumnEdges[c + 1]) - std::max(x0, this->ColumnEdges[c]);
+        if (columns > 0)
+          each(r * this->Columns + c, double(columns) * double(rows));
+      }
+    }
+  }
 
 private:
-  /// The part p with p * size / parts <= v < (p + 1) * size / parts.
-  static int Find(int v, int parts, int size)
+  /// Tile edges i * size / parts for i = 0 to parts.
+  std::vector<int> ColumnEdges, RowEdges;
+
+  /// The part p with edges[p] <= v < edges[p + 1] (0 below the first, the last above it).
+  static int Part(const std::vector<int>& edges, int v)
   {
-    int p = int(std::int64_t(v) * parts / size);
-    while (p + 1 < parts && std::int64_t(p + 1) * size / parts <= v)
-      ++p;
-    while (p > 0 && std::int64_t(p) * size / parts > v)
-      --p;
-    return p;
+    return int(std::upper_bound(edges.begin() + 1, edges.end() - 1, v) - edges.begin()) - 1;
   }
 };
 

@@ -107,55 +107,36 @@ struct ExchangeBound
 {
   std::vector<double> SentPartials, SentRecords; ///< for each local rank
   std::vector<double> Incoming;
-  int Columns;
-  std::vector<int> ColumnStarts, RowStarts; ///< Columns + 1 and Rows + 1 pixel edges
+  const ImageTiling& Tiling;
 
   ExchangeBound(const ImageTiling& tiling, int localRanks)
     : SentPartials(localRanks, 0.0)
     , SentRecords(localRanks, 0.0)
     , Incoming(3 * std::size_t(tiling.Count()), 0.0)
-    , Columns(tiling.Columns)
+    , Tiling(tiling)
   {
-    // The tiles' edges, once: a search of them costs less than ImageTiling's divisions, for
-    // every cell of every frame.
-    for (int c = 0; c <= tiling.Columns; ++c)
-      this->ColumnStarts.push_back(tiling.ColumnStart(c));
-    for (int r = 0; r <= tiling.Rows; ++r)
-      this->RowStarts.push_back(tiling.RowStart(r));
   }
 
   /// Adds local rank i's cells (its assessment and cell lists, phase 1).
   void Add(int i, const RankWork& w)
   {
     const CellFootprint* footprints = w.Assessment.Footprints.data();
-    // The part of starts holding v: starts[p] <= v < starts[p + 1].
-    auto part = [](const std::vector<int>& starts, int v) {
-      return int(std::upper_bound(starts.begin() + 1, starts.end() - 1, v) - starts.begin()) - 1;
-    };
-    auto overlaps = [&](const CellFootprint& f, auto&& each) {
-      const int c0 = part(this->ColumnStarts, f.X0), c1 = part(this->ColumnStarts, f.X1);
-      const int r0 = part(this->RowStarts, f.Y0), r1 = part(this->RowStarts, f.Y1);
-      for (int r = r0; r <= r1; ++r)
-        for (int c = c0; c <= c1; ++c)
-        {
-          const double inside = double(std::min(f.X1 + 1, this->ColumnStarts[c + 1]) -
-                                  std::max(f.X0, this->ColumnStarts[c])) *
-            double(std::min(f.Y1 + 1, this->RowStarts[r + 1]) - std::max(f.Y0, this->RowStarts[r]));
-          each(std::size_t(r) * this->Columns + c, inside);
-        }
-    };
     for (std::uint32_t cell : w.Small)
     {
       const CellFootprint& f = footprints[cell];
       this->SentPartials[i] += double(f.X1 - f.X0 + 1) * double(f.Y1 - f.Y0 + 1);
-      overlaps(f, [&](std::size_t t, double inside) { this->Incoming[3 * t] += inside; });
+      this->Tiling.ForEachOverlap(f.X0, f.X1, f.Y0, f.Y1,
+        [&](int t, double inside) { this->Incoming[3 * std::size_t(t)] += inside; });
     }
     for (std::uint32_t cell : w.Large)
-      overlaps(footprints[cell], [&](std::size_t t, double inside) {
+    {
+      const CellFootprint& f = footprints[cell];
+      this->Tiling.ForEachOverlap(f.X0, f.X1, f.Y0, f.Y1, [&](int t, double inside) {
         this->SentRecords[i] += 1;
-        this->Incoming[3 * t + 1] += 1;
-        this->Incoming[3 * t + 2] += inside;
+        this->Incoming[3 * std::size_t(t) + 1] += 1;
+        this->Incoming[3 * std::size_t(t) + 2] += inside;
       });
+    }
   }
 
   /// Bytes local rank i sends at most, and receives at most for tile t, in messages.

@@ -35,18 +35,10 @@ double ThresholdForFrame(Ranks& ranks, const ImageTiling& tiling,
       if (first == 0)
         continue; // small at every candidate
       // Large below candidate `first`: its share of the work on every tile it overlaps.
-      for (int r = tiling.RowOf(f.Y0); r <= tiling.RowOf(f.Y1); ++r)
-        for (int col = tiling.ColumnOf(f.X0); col <= tiling.ColumnOf(f.X1); ++col)
-        {
-          const int t = r * tiling.Columns + col;
-          const PixelWindow w = tiling.Tile(t);
-          const double inside = double(std::max(0, std::min(f.X1 + 1, w.X1) - std::max(f.X0, w.X0))) *
-            double(std::max(0, std::min(f.Y1 + 1, w.Y1) - std::max(f.Y0, w.Y0)));
-          if (inside <= 0)
-            continue;
-          large[std::size_t(first) * tiles + t] += costs.PerReceivedCell + costs.PerCellRecord +
-            costs.PerEstimatedSample * estimate * inside / pixels;
-        }
+      tiling.ForEachOverlap(f.X0, f.X1, f.Y0, f.Y1, [&](int t, double inside) {
+        large[std::size_t(first) * tiles + t] += costs.PerReceivedCell + costs.PerCellRecord +
+          costs.PerEstimatedSample * estimate * inside / pixels;
+      });
     }
   }
   // Object order at candidate j: the cells first small at j or before (a prefix sum), the
