@@ -23,10 +23,11 @@ CellAssessment AssessAllCells(const device::Invoker& invoker, const TetMesh& mes
   result.Estimates.resize(n);
   worklet::AssessCells assess(mesh, lattice, table, threshold, result.Footprints.data(),
     result.Classes.data(), result.Estimates.data(), exact);
-  // Each point projected once where the cells share their points (a mesh's cells use each point
-  // several times); not where a rank's cells use few of the points it holds.
+  // Each point projected once where the cells share their points, each used twice or more on
+  // average; not where every cell has points of its own (large cells received, four points a
+  // cell) or a rank's cells use few of the points it holds.
   device::UninitializedVector<double> projected;
-  if (mesh.NumberOfPoints <= 4 * n)
+  if (2 * mesh.NumberOfPoints <= 4 * n)
   {
     projected.resize(3 * mesh.NumberOfPoints);
     invoker(mesh.NumberOfPoints, [&](std::size_t i) {

@@ -18,6 +18,7 @@
 #include <cstdio>
 #include <limits>
 #include <string>
+#include <utility>
 
 namespace hvr
 {
@@ -191,19 +192,18 @@ void RecordFigures(const std::vector<RankWork>& work, PhaseTimer& timer)
   {
     const RankWork& w = work[i];
     RankFigures& f = timer.Figures()[i];
-    // Each sampling step also built its partial composites: their time is a phase of its own.
-    timer.Move(int(i), F::ObjectOrderSamplingSeconds, F::PartialCompositeSeconds,
-      w.ObjectOrder.PartialCompositeSeconds);
-    timer.Move(int(i), F::ImageOrderSamplingSeconds, F::PartialCompositeSeconds,
-      w.ImageOrder.PartialCompositeSeconds);
-    timer.Move(int(i), F::ObjectOrderSamplingSeconds, F::EarlyRayTerminationSeconds,
-      w.ObjectOrder.EarlyRayTerminationSeconds);
-    timer.Move(int(i), F::ImageOrderSamplingSeconds, F::EarlyRayTerminationSeconds,
-      w.ImageOrder.EarlyRayTerminationSeconds);
-    timer.Move(int(i), F::ObjectOrderSamplingSeconds, F::ShadingSeconds,
-      w.ObjectOrder.ShadingSeconds);
-    timer.Move(int(i), F::ImageOrderSamplingSeconds, F::ShadingSeconds,
-      w.ImageOrder.ShadingSeconds);
+    // Each sampling step also built its partial composites, and followed the rays or shaded
+    // them where the render called for it: each of those times is a phase of its own.
+    const std::pair<F::Metric, double SamplingCounters::*> parts[] = {
+      { F::PartialCompositeSeconds, &SamplingCounters::PartialCompositeSeconds },
+      { F::EarlyRayTerminationSeconds, &SamplingCounters::EarlyRayTerminationSeconds },
+      { F::ShadingSeconds, &SamplingCounters::ShadingSeconds }
+    };
+    for (const auto& [metric, seconds] : parts)
+    {
+      timer.Move(int(i), F::ObjectOrderSamplingSeconds, metric, w.ObjectOrder.*seconds);
+      timer.Move(int(i), F::ImageOrderSamplingSeconds, metric, w.ImageOrder.*seconds);
+    }
     f.Values[F::Samples] = double(w.ObjectOrder.Samples + w.ImageOrder.Samples);
     f.Values[F::PartialCompositesProduced] =
       double(w.ObjectOrder.PartialComposites + w.ImageOrder.PartialComposites);

@@ -170,12 +170,15 @@ std::vector<std::uint32_t> FrontToBack(const device::Invoker& invoker, const Tet
   return ordered;
 }
 
-/// Early ray termination: the bounding box of the pixels of footprint f inside tile whose stop
-/// (stop, one a pixel of the tile) lies behind index front, the pixels a cell whose samples start
-/// at front still reaches; empty (X0 > X1) when every one has stopped.
-CellFootprint RunningBox(
-  const CellFootprint& f, const PixelWindow& tile, const std::int32_t* stop, int front)
+/// Early ray termination: the pixels of footprint f that a cell whose samples start at index
+/// front still reaches. All of f while front lies in front of nearestStop, the tile's smallest
+/// stop; else the bounding box of f's pixels inside tile whose stop (stop, one a pixel of the
+/// tile) lies behind front, empty (X0 > X1) when every one has stopped.
+CellFootprint RunningBox(const CellFootprint& f, const PixelWindow& tile,
+  const std::int32_t* stop, int nearestStop, int front)
 {
+  if (front < nearestStop)
+    return f;
   const int x0 = std::max(f.X0, tile.X0), x1 = std::min(f.X1, tile.X1 - 1);
   const int y0 = std::max(f.Y0, tile.Y0), y1 = std::min(f.Y1, tile.Y1 - 1);
   CellFootprint box{ x1 + 1, x0 - 1, y1 + 1, y0 - 1 };
@@ -261,14 +264,9 @@ TileTimes TerminatedSampleTile(const TetMesh& mesh, const std::uint32_t* cells,
       const CellFootprint& f = footprints[cell];
       // One index in front of the nearest depth, against the sampling's rounding tolerance.
       const int front = lattice.LastSampleBefore(nearest[cell]);
-      if (front < nearestStop)
-      {
-        times.Samples += sample(cell, f.X0, f.X1, f.Y0, f.Y1);
-        continue;
-      }
       // Sample only the box of the footprint's pixels that have not stopped in front of the
       // cell (and skip the cell when there are none).
-      const CellFootprint box = RunningBox(f, tile, stop, front);
+      const CellFootprint box = RunningBox(f, tile, stop, nearestStop, front);
       if (box.X0 <= box.X1)
         times.Samples += sample(cell, box.X0, box.X1, box.Y0, box.Y1);
     }
@@ -463,15 +461,9 @@ TileTimes TerminatedIntegrateTile(const TetMesh& mesh, const std::uint32_t* cell
     {
       const std::uint32_t cell = cells[p];
       const CellFootprint& f = footprints[cell];
-      const int first = front(nearest[cell]);
-      if (first < nearestStop)
-      {
-        times.Samples += integrate(cell, f.X0, f.X1, f.Y0, f.Y1);
-        continue;
-      }
       // Integrate only over the box of the footprint's pixels that have not stopped in front of
       // the cell (and skip the cell when there are none).
-      const CellFootprint box = RunningBox(f, tile, stop, first);
+      const CellFootprint box = RunningBox(f, tile, stop, nearestStop, front(nearest[cell]));
       if (box.X0 <= box.X1)
         times.Samples += integrate(cell, box.X0, box.X1, box.Y0, box.Y1);
     }
