@@ -48,7 +48,7 @@ def main():
         script = os.path.join(work, "snippet.py")
         with open(script, "w") as f:
             f.write(code)
-        command = [args.xvfb_run, "-a", "-s", "-screen 0 1280x1024x24", "env",
+        command = [args.xvfb_run, "-n", str(hvrtest.free_display()), "-s", "-screen 0 1280x1024x24", "env",
                    "LD_PRELOAD=" + os.path.join(args.build, "lib", "libhvrXMLReparseFix.so"),
                    args.pvpython, "snippet.py"]
         print("+ snippet %d: %s" % (i, code.splitlines()[-1]), flush=True)

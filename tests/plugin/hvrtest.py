@@ -187,14 +187,21 @@ def run_gui_script(args, name):
         raise AssertionError("the GUI script failed:\n" + open(error).read())
 
 
+_displays_given = set()
+
+
 def free_display(count=1):
     """The first of count consecutive display numbers no X server holds. xvfb-run -a tries :99
     first in every process, so two started at once can pick the same one; starting from a
-    number of this process's own makes that unlikely."""
+    number of this process's own makes that unlikely. A number is never given twice in one
+    process: xvfb-run kills its server without waiting for it, and a server still shutting down
+    removes the socket of the next one started on its number."""
     start = 100 + os.getpid() % 800
     for n in list(range(start, 1000 - count)) + list(range(100, start)):
-        if not any(os.path.exists("/tmp/.X%d-lock" % m) or os.path.exists("/tmp/.X11-unix/X%d" % m)
-                   for m in range(n, n + count)):
+        taken = range(n, n + count)
+        if not any(m in _displays_given or os.path.exists("/tmp/.X%d-lock" % m)
+                   or os.path.exists("/tmp/.X11-unix/X%d" % m) for m in taken):
+            _displays_given.update(taken)
             return n
     raise RuntimeError("no free X display numbers between 100 and 999")
 
