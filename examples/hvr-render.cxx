@@ -70,11 +70,14 @@ order ray casting. With no --input it renders the built-in MRI head as tetrahedr
                         is below 0.02/255); --samples-per-ray is then not used. The pilots add
                         to the time; --timings gives the estimate, the samples chosen and the
                         pilots' time (docs/accuracy.md)
-  --early-termination on|off
-                        early ray termination (default off): a ray stops once it is opaque
+  --early-termination auto|on|off
+                        early ray termination (default auto): a ray stops once it is opaque
                         (opacity past 1 - 1e-4), so opaque data renders faster; the image
-                        changes by at most 1e-4 of full scale (under 1/255). The time it
-                        takes is EarlyRayTerminationSeconds in the table
+                        changes by at most 1e-4 of full scale (under 1/255). auto turns it on
+                        when the transfer function is opaque enough for some ray to get there
+                        within the data, and off otherwise (then the image and the time are
+                        those of off); --timings says which ("early_ray_termination"). The
+                        time it takes is EarlyRayTerminationSeconds in the table
   --shading on|off      gradient-based Blinn-Phong shading (default off), as ParaView's
                         Shade: each cell is lit by the direction of its scalar gradient, so
                         surfaces inside the volume show their shape. The time it takes is
@@ -188,6 +191,8 @@ bool WriteTimings(vtkFieldData* fields, const hvr::RenderOptions& o)
         << "],\n  \"samples_per_ray\": "
         << number(array("SamplesPerRayUsed")->GetValue(0), false) << ",\n  \"integration\": \""
         << (array("IntegrationModeUsed")->GetValue(0) == 1 ? "exact" : "sampled")
+        << "\",\n  \"early_ray_termination\": \""
+        << (array("EarlyRayTerminationUsed")->GetValue(0) == 1 ? "on" : "off")
         << "\",\n  \"error_target\": " << accuracy("ErrorTarget", true)
         << ",\n  \"estimated_error\": " << accuracy("EstimatedError", false)
         << ",\n  \"error_estimate_seconds\": " << accuracy("ErrorEstimateSeconds", true)

@@ -58,7 +58,14 @@ RenderOptions ParseRenderOptions(int argc, char* argv[], const ExtraOption& extr
     else if (a == "--error")
       o.ErrorTarget = commandline::Fraction(value(), a);
     else if (a == "--early-termination")
-      o.EarlyRayTermination = commandline::OnOff(value(), a);
+    {
+      const std::string v = value();
+      if (v != "auto" && v != "on" && v != "off")
+        throw std::runtime_error(a + " takes auto, on or off, not '" + v + "'");
+      o.EarlyRayTermination = v == "auto" ? vtkHybridVolumeRenderer::EARLY_RAY_TERMINATION_AUTO
+        : v == "on"                       ? vtkHybridVolumeRenderer::EARLY_RAY_TERMINATION_ON
+                                          : vtkHybridVolumeRenderer::EARLY_RAY_TERMINATION_OFF;
+    }
     else if (a == "--shading")
       o.Shading = commandline::OnOff(value(), a);
     else if (a == "--lights")

@@ -5,11 +5,11 @@
 // The options hvr-render and hvr-scale share: what to render and how, parsed from the command
 // line and set on the filter, and the input read the way both read it.
 
+#include "vtkHybridVolumeRenderer.h"
+
 #include <functional>
 #include <string>
 #include <vector>
-
-class vtkHybridVolumeRenderer;
 
 namespace hvr
 {
@@ -25,7 +25,8 @@ struct RenderOptions
   double ErrorTarget = 0; ///< RMSE in colour units (1/255: one 8-bit step); 0: SamplesPerRay
   double MemoryLimit = 0;                 ///< megabytes a rank may use; 0: the available memory
   double Background[4] = { 0, 0, 0, 1 };
-  bool EarlyRayTermination = false; ///< --early-termination on|off
+  /// --early-termination auto|on|off, as vtkHybridVolumeRenderer's EarlyRayTermination
+  int EarlyRayTermination = vtkHybridVolumeRenderer::EARLY_RAY_TERMINATION_AUTO;
   bool Shading = false;             ///< --shading on|off
   std::string Lights = "kit";       ///< --lights kit|headlight
   double Ambient = 0, Diffuse = 1, Specular = 0, SpecularPower = 100; ///< ParaView's defaults

@@ -256,8 +256,12 @@ int vtkHybridVolumeRenderer::RequestData(
         this->Decomposition != DECOMPOSITION_PIECES ? &share : nullptr);
       meshes.Views = { meshes.Own.View() };
     }
+    const hvr::device::ScopedThreadLimit threads(this->NumberOfThreads);
+    const hvr::device::Invoker invoker(this->Device == DEVICE_SERIAL
+        ? hvr::device::DeviceAdapter::Serial
+        : hvr::device::DeviceAdapter::Tbb);
     for (const hvr::TetMesh& mesh : meshes.Views)
-      mesh.Validate();
+      mesh.Validate(invoker);
     hvr::InjectedFailure("Validate", firstRank);
   });
   if (failedOnAnyRank(error))
@@ -401,7 +405,10 @@ int vtkHybridVolumeRenderer::RequestData(
   const float background[4] = { float(this->Background[0]), float(this->Background[1]),
     float(this->Background[2]), float(this->Background[3]) };
   hvr::Effects effects;
-  effects.EarlyRayTermination = this->EarlyRayTermination;
+  // The lattice's depth range and the table are the same on every rank: so is the choice.
+  effects.EarlyRayTermination = this->EarlyRayTermination == EARLY_RAY_TERMINATION_ON ||
+    (this->EarlyRayTermination == EARLY_RAY_TERMINATION_AUTO &&
+      hvr::SomeRayCanTerminate(lattice, table));
   effects.Shading.Enabled = this->Shade;
   effects.Shading.Ambient = this->Ambient;
   effects.Shading.Diffuse = this->Diffuse;
@@ -414,6 +421,7 @@ int vtkHybridVolumeRenderer::RequestData(
   ErrorTargetChoice choice;
   choice.Samples = this->SamplesPerRay;
   choice.Integration = this->IntegrationMode;
+  choice.EarlyRayTermination = effects.EarlyRayTermination;
   try
   {
     if (this->ErrorTarget > 0 && this->IntegrationMode == INTEGRATION_SAMPLED)
@@ -552,6 +560,7 @@ void vtkHybridVolumeRenderer::FillOutput(const hvr::Image& image,
   add("IntegrationModeUsed", { double(choice.Integration) });
   add("ErrorEstimateSeconds", { choice.Seconds });
   add("ErrorEstimatePilots", { double(choice.Pilots) });
+  add("EarlyRayTerminationUsed", { double(choice.EarlyRayTermination) });
 }
 
 vtkHybridVolumeRenderer::ErrorTargetChoice vtkHybridVolumeRenderer::ChooseForErrorTarget(

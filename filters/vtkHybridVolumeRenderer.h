@@ -133,13 +133,26 @@ public:
   vtkGetMacro(ErrorTarget, double);
   ///@}
 
+  enum EarlyRayTerminationModes
+  {
+    EARLY_RAY_TERMINATION_OFF = 0,
+    EARLY_RAY_TERMINATION_ON = 1,
+    EARLY_RAY_TERMINATION_AUTO = 2
+  };
+
   ///@{
   /// Early ray termination: a ray stops once the opacity along it passes 1 - 1e-4, so opaque
   /// data costs less. The image then differs from the full one by at most 1e-4 in each channel
-  /// (hvr/SampleCells.h). Applies to both integration modes. Default off.
-  vtkSetMacro(EarlyRayTermination, bool);
-  vtkGetMacro(EarlyRayTermination, bool);
-  vtkBooleanMacro(EarlyRayTermination, bool);
+  /// (hvr/SampleCells.h). Applies to both integration modes. EARLY_RAY_TERMINATION_AUTO
+  /// (default): on for a frame where some ray can reach that opacity (the transfer function's
+  /// largest extinction over the longest ray through the data's depth range,
+  /// hvr::SomeRayCanTerminate), off otherwise, so a transparent scene renders as with it off,
+  /// bit for bit. ON and OFF force it; On() and Off() set them, as for the boolean it was. The
+  /// output's field data EarlyRayTerminationUsed says what the frame did (0 or 1).
+  vtkSetClampMacro(
+    EarlyRayTermination, int, EARLY_RAY_TERMINATION_OFF, EARLY_RAY_TERMINATION_AUTO);
+  vtkGetMacro(EarlyRayTermination, int);
+  vtkBooleanMacro(EarlyRayTermination, int);
   ///@}
 
   ///@{
@@ -320,7 +333,7 @@ protected:
   int SamplesPerRay = 1000;
   int IntegrationMode = INTEGRATION_SAMPLED;
   double ErrorTarget = 0.0;
-  bool EarlyRayTermination = false;
+  int EarlyRayTermination = EARLY_RAY_TERMINATION_AUTO;
   bool Shade = false;
   double Ambient = 0.0;
   double Diffuse = 1.0;
@@ -362,6 +375,7 @@ private:
     double EstimatedError = std::numeric_limits<double>::quiet_NaN(); ///< NaN: no estimate
     double Seconds = 0; ///< the pilots' time
     int Pilots = 0;
+    bool EarlyRayTermination = false; ///< what EarlyRayTermination gave for the frame
   };
 
   /// The pilot renders of hvr/ErrorEstimate.h and what they choose for ErrorTarget; the same on

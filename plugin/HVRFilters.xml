@@ -120,14 +120,20 @@
       </DoubleVectorProperty>
 
       <IntVectorProperty name="EarlyRayTermination" command="SetEarlyRayTermination"
-                         number_of_elements="1" default_values="0">
-        <BooleanDomain name="bool" />
+                         number_of_elements="1" default_values="2">
+        <EnumerationDomain name="enum">
+          <Entry value="2" text="Auto" />
+          <Entry value="1" text="On" />
+          <Entry value="0" text="Off" />
+        </EnumerationDomain>
         <Documentation>
           Stops each ray once the opacity along it passes 1 - 1e-4, so opaque data renders
           faster (the nearly-opaque preset several times faster than the almost-transparent
           one). The image changes by at most 1e-4 of full scale in each channel, below one level
-          of an 8-bit image. Applies to both integration modes, Sampled and Exact. Off by
-          default.
+          of an 8-bit image. Applies to both integration modes, Sampled and Exact. Auto
+          (default): on when the transfer function is opaque enough for some ray to reach that
+          opacity within the data, off otherwise, so that a transparent scene renders exactly as
+          with Off, in the same time. On and Off force it.
         </Documentation>
       </IntVectorProperty>
 

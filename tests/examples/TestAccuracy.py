@@ -39,6 +39,10 @@ BOUND_AT_20000 = 0.02
 DECADE_FACTOR = 4.0
 EXACT_SAMPLES = [10, 1000]
 EXACT_BOUND = {"rmse": 1e-3, "max": 1e-2}
+# The reference integrates every ray to its end: these checks measure the integration's error, so
+# the renders run to the end too (early ray termination, on by default where a ray can become
+# opaque, may add up to 1e-4 = 0.0255/255 of its own, which ctest -R EarlyRayTermination bounds).
+NO_TERMINATION = ["--early-termination", "off"]
 
 
 def run(command):
@@ -89,7 +93,7 @@ def check_exact(args, scene, size, exact):
         image = os.path.join(args.workdir, "exact-%d.raw" % n)
         run([args.hvr_render, "--quiet", "--output", os.path.join(args.workdir, "exact.png"),
              "--output-raw", image, "--samples-per-ray", str(n), "--integration", "exact"]
-            + scene + size)
+            + NO_TERMINATION + scene + size)
         e = hvraccuracy.errors(hvraccuracy.read_rgba(image, WIDTH, HEIGHT), exact)
         print("%s, exact mode at %5d samples per ray: RMSE %.3g, max %.3g (1/255)"
               % (args.scene, n, e["rmse"], e["max"]), flush=True)
@@ -151,7 +155,7 @@ def main():
     for n in SAMPLES:
         image = os.path.join(args.workdir, "render-%d.raw" % n)
         run([args.hvr_render, "--quiet", "--output", os.path.join(args.workdir, "render.png"),
-             "--output-raw", image, "--samples-per-ray", str(n)] + scene + size)
+             "--output-raw", image, "--samples-per-ray", str(n)] + NO_TERMINATION + scene + size)
         e = hvraccuracy.errors(hvraccuracy.read_rgba(image, WIDTH, HEIGHT), exact)
         rmse[n] = e["rmse"]
         print("%s, %5d samples per ray: RMSE %.4g, max %.4g (1/255), %d visible pixels"

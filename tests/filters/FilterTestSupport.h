@@ -84,6 +84,11 @@ struct Settings
   std::string Array;
   int Decomposition = vtkHybridVolumeRenderer::DECOMPOSITION_PIECES;
   int VirtualRanks = 0;
+  /// Off: these tests compare full renders of independent paths (modes, ranks, devices,
+  /// refinements) sample for sample, which early ray termination, each rank stopping on its own
+  /// cells, would blur by up to 1e-4. The filter's default, Auto, has tests of its own
+  /// (EarlyRayTermination.Filter*).
+  int EarlyRayTermination = vtkHybridVolumeRenderer::EARLY_RAY_TERMINATION_OFF;
 };
 
 inline void ErrorToString(vtkObject*, unsigned long, void* self, void* data)
@@ -109,6 +114,7 @@ inline Rendered RunFilter(
   filter->SetOpacityPreset(s.Opacity);
   filter->SetDecomposition(s.Decomposition);
   filter->SetVirtualRanks(s.VirtualRanks);
+  filter->SetEarlyRayTermination(s.EarlyRayTermination);
   vtkNew<vtkPiecewiseFunction> constant;
   if (s.ConstantOpacity > 0)
   {

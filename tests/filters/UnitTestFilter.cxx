@@ -25,6 +25,7 @@
 
 #include <fstream>
 #include <limits>
+#include <map>
 
 using namespace hvr;
 using namespace hvr::test;
@@ -154,6 +155,7 @@ TEST(Filter, DummyControllerMatchesTheCoreRenderer)
   filter->SetImageSize(s.Width, s.Height);
   filter->SetSamplesPerRay(s.SamplesPerRay);
   filter->SetOpacityPreset(s.Opacity);
+  filter->SetEarlyRayTermination(s.EarlyRayTermination); // the kernels' default: off
 
   // The same settings through the kernels directly, with the kernels' own preset colours (RGB
   // interpolation; the filter's default is ParaView's diverging Cool to Warm, which the pvbatch
@@ -195,6 +197,47 @@ TEST(Filter, DummyControllerMatchesTheCoreRenderer)
 
 // The count the contiguous split divides by comes from the cell types alone; it must be the
 // number the conversion makes, or the shares would not cover the input.
+// The filter's default, Auto: where the transfer function cannot make any ray opaque
+// (almost-transparent) the frame is the one of Off, bit for bit and sample for sample; where it
+// can (nearly-opaque) it is the one of On, within 1e-4 of Off and with fewer samples. The output
+// says which it was.
+TEST(EarlyRayTermination, FilterAutoRendersAsOffOrAsOnFromTheTransferFunction)
+{
+  using F = vtkHybridVolumeRenderer;
+  vtkNew<F> fresh;
+  EXPECT_EQ(fresh->GetEarlyRayTermination(), F::EARLY_RAY_TERMINATION_AUTO);
+  const auto head = AsTetrahedra(MriHead(8));
+  const int almostTransparent = 0, nearlyOpaque = 4;
+  for (int preset : { almostTransparent, nearlyOpaque })
+  {
+    Settings s;
+    s.Opacity = preset;
+    std::map<int, Rendered> r;
+    for (int mode : { F::EARLY_RAY_TERMINATION_OFF, F::EARLY_RAY_TERMINATION_ON,
+           F::EARLY_RAY_TERMINATION_AUTO })
+    {
+      s.EarlyRayTermination = mode;
+      r[mode] = RunFilter(head, s);
+      ASSERT_TRUE(r[mode].Ok) << r[mode].Error;
+    }
+    const Rendered& off = r[F::EARLY_RAY_TERMINATION_OFF];
+    const Rendered& on = r[F::EARLY_RAY_TERMINATION_ON];
+    const Rendered& automatic = r[F::EARLY_RAY_TERMINATION_AUTO];
+    EXPECT_EQ(off.Figure("EarlyRayTerminationUsed"), 0.0);
+    EXPECT_EQ(on.Figure("EarlyRayTerminationUsed"), 1.0);
+    const Rendered& same = preset == nearlyOpaque ? on : off;
+    EXPECT_EQ(automatic.Figure("EarlyRayTerminationUsed"), preset == nearlyOpaque ? 1.0 : 0.0)
+      << "preset " << preset;
+    EXPECT_EQ(MaxDifference(automatic.Rgba, same.Rgba), 0.0) << "preset " << preset;
+    EXPECT_EQ(automatic.Figure("Samples"), same.Figure("Samples")) << "preset " << preset;
+    if (preset == nearlyOpaque)
+    {
+      EXPECT_LE(MaxDifference(on.Rgba, off.Rgba), 1e-4 + 1e-6);
+      EXPECT_LT(on.Figure("Samples"), off.Figure("Samples"));
+    }
+  }
+}
+
 TEST(Conversion, CountFromCellTypesEqualsTheConvertedTetrahedra)
 {
   const std::string dir = DataDirectory();

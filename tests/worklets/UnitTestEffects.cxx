@@ -124,6 +124,52 @@ TEST(EarlyRayTermination, TransparentDataGivesTheSameImageAndSamples)
     }
 }
 
+// Termination on demand (SomeRayCanTerminate, the filter's Auto): a constant opacity a a unit
+// distance u leaves a ray of length L the transmittance (1 - a)^(L / u). The longest ray through
+// the lattice's depth range is the corner ray's, L = SamplesPerRay Step |D|, so some ray can reach
+// 1e-4 from a* = 1 - 1e-4^(u / L) on, and none below it. Just below a*, termination stops no ray:
+// the image and the samples are those of the full render.
+TEST(EarlyRayTermination, OnDemandOnlyWhereTheLongestRayCanBecomeOpaque)
+{
+  const TetMeshData mesh = Mesh();
+  const SampleLattice lattice = Lattice();
+  const double unit = 0.02;
+  double longest = 0;
+  for (int x : { 0, lattice.Width - 1 })
+    for (int y : { 0, lattice.Height - 1 })
+    {
+      const Vec3 d = lattice.RayDirection(x, y);
+      longest = std::max(longest, std::sqrt(d.X * d.X + d.Y * d.Y + d.Z * d.Z));
+    }
+  const double length = lattice.SamplesPerRay * lattice.Step * longest;
+  const double critical = 1.0 - std::pow(TerminationTransmittance, unit / length);
+  auto table = [&](double opacity) {
+    return TransferFunctionTable(
+      test::Constant(-1.0, 2.0, opacity, 1.0, 0.5, 0.25), -1.f, 2.f, unit);
+  };
+  EXPECT_FALSE(SomeRayCanTerminate(lattice, table(critical * 0.999)));
+  EXPECT_TRUE(SomeRayCanTerminate(lattice, table(critical * 1.001)));
+  EXPECT_FALSE(SomeRayCanTerminate(lattice, table(0.0)));
+  EXPECT_TRUE(SomeRayCanTerminate(lattice, table(1.0)));
+  // The presets on this mesh: the almost-transparent one cannot stop a ray, the nearly-opaque
+  // one can (and does: OpaqueDataStaysWithinTheBoundAndTakesFewerSamples).
+  EXPECT_FALSE(SomeRayCanTerminate(lattice, TransferFunctionTable(TransferFunction::MakePreset(
+    OpacityPreset::AlmostTransparent, -1.0, 2.0), -1.f, 2.f, unit)));
+  EXPECT_TRUE(SomeRayCanTerminate(lattice, TransferFunctionTable(TransferFunction::MakePreset(
+    OpacityPreset::NearlyOpaque, -1.0, 2.0), -1.f, 2.f, unit)));
+  for (IntegrationMode mode : Modes)
+  {
+    const TransferFunctionTable below = table(critical * 0.999);
+    double full = 0, cut = 0;
+    const Image whole = test::RenderOnRanks(mesh, lattice, below, 8.0, mode, &full);
+    ASSERT_LT(MaxAlpha(whole), 1.0 - TerminationTransmittance) << Name(mode);
+    const Image terminated = test::RenderOnRanks(mesh, lattice, below, 8.0, mode, &cut,
+      device::DeviceAdapter::Tbb, 1, Terminating());
+    EXPECT_EQ(test::MaxDifference(terminated, whole), 0.0) << Name(mode);
+    EXPECT_EQ(cut, full) << Name(mode);
+  }
+}
+
 // TBB and Serial follow the same rays in the same tiles: the same terminated image.
 TEST(EarlyRayTermination, TbbAndSerialGiveTheSameImage)
 {

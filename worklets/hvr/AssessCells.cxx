@@ -10,7 +10,8 @@ namespace hvr
 {
 
 CellAssessment AssessAllCells(const device::Invoker& invoker, const TetMesh& mesh,
-  const SampleLattice& lattice, const TransferFunctionTable& table, double threshold, bool exact)
+  const SampleLattice& lattice, const TransferFunctionTable& table, double threshold, bool exact,
+  bool nearestDepths)
 {
   if (mesh.NumberOfTets > std::numeric_limits<std::uint32_t>::max())
     throw Error("more than 2^32 tetrahedra on one process; distribute the mesh over more ranks");
@@ -23,6 +24,11 @@ CellAssessment AssessAllCells(const device::Invoker& invoker, const TetMesh& mes
   result.Estimates.resize(n);
   worklet::AssessCells assess(mesh, lattice, table, threshold, result.Footprints.data(),
     result.Classes.data(), result.Estimates.data(), exact);
+  if (nearestDepths)
+  {
+    result.NearestDepths.resize(n);
+    assess.Nearest = result.NearestDepths.data();
+  }
   // Each point projected once where the cells share their points, each used twice or more on
   // average; not where every cell has points of its own (large cells received, four points a
   // cell) or a rank's cells use few of the points it holds.

@@ -33,6 +33,14 @@ struct CellFootprint
   std::int32_t X0, X1, Y0, Y1;
 };
 
+/// A view depth rounded down to a float: a float key no sample at that depth or behind lies in
+/// front of. Early ray termination orders cells by the depth of their nearest vertex so rounded.
+inline float DepthRoundedDown(double depth)
+{
+  const float down = float(depth);
+  return double(down) > depth ? std::nextafter(down, -HUGE_VALF) : down;
+}
+
 namespace worklet
 {
 
@@ -136,6 +144,8 @@ struct AssessCells
     const std::uint64_t estimate = pixels * depths;
     this->Footprints[tet] = f;
     this->Estimates[tet] = float(estimate);
+    if (this->Nearest)
+      this->Nearest[tet] = DepthRoundedDown(zmin);
 
     float s[4];
     this->Mesh.TetScalars(tet, s);
@@ -160,6 +170,9 @@ struct AssessCells
   /// projecting each point once costs less than projecting every cell's four vertices; the
   /// footprints and estimates are the same either way.
   const double* Projected = nullptr;
+  /// Optional: each cell's nearest vertex depth, DepthRoundedDown (for early ray termination).
+  /// The projection's depth is the view depth Dot(p - Eye, Forward) either way.
+  float* Nearest = nullptr;
 };
 
 } // namespace worklet
@@ -177,6 +190,9 @@ struct CellAssessment
   device::UninitializedVector<CellFootprint> Footprints;
   device::UninitializedVector<CellClass> Classes;
   device::UninitializedVector<float> Estimates; ///< estimated samples of each cell
+  /// The view depth of each cell's nearest vertex, DepthRoundedDown; filled only when asked for
+  /// (early ray termination orders the cells by it), empty otherwise.
+  device::UninitializedVector<float> NearestDepths;
   std::uint64_t SmallCells = 0, LargeCells = 0, CulledCells = 0;
 
   /// Ids of the cells of one class, in id order (count, scan, fill).
@@ -187,9 +203,10 @@ struct CellAssessment
 };
 
 /// Runs AssessCells over every tetrahedron of the mesh.
-/// exact: for the exact integration mode (AssessCells::Exact).
+/// exact: for the exact integration mode (AssessCells::Exact). nearestDepths: also fill
+/// CellAssessment::NearestDepths.
 CellAssessment AssessAllCells(const device::Invoker& invoker, const TetMesh& mesh,
   const SampleLattice& lattice, const TransferFunctionTable& table, double threshold,
-  bool exact = false);
+  bool exact = false, bool nearestDepths = false);
 
 } // namespace hvr

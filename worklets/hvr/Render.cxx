@@ -67,6 +67,12 @@ void ListCells(const device::Invoker& invoker, double threshold, bool chosen, Ra
   f.Values[F::SmallCellThreshold] = threshold;
 }
 
+/// The assessment's nearest depths, for early ray termination; null when it has none.
+const float* NearestDepths(const CellAssessment& assessment)
+{
+  return assessment.NearestDepths.empty() ? nullptr : assessment.NearestDepths.data();
+}
+
 /// Phase 4 for one rank: assess the large cells it received (all are large at threshold 1) and
 /// sample them over its tile; their partial composites join the tile's. keys: the lattice the
 /// partial composites are keyed on (the ExactKeyLattice in exact mode, else lattice). own: the
@@ -81,19 +87,20 @@ void SampleReceivedCells(const device::Invoker& invoker, const SampleLattice& la
     // their copies would get: the same samples (and image).
     const std::vector<PartialComposite> partials =
       SampleCellsInWindow(invoker, own, work.Large, work.Assessment.Footprints.data(), keys,
-        table, tile, work.ImageOrder, nullptr, integration, effects);
+        table, tile, work.ImageOrder, nullptr, integration, effects,
+        NearestDepths(work.Assessment));
     work.Partials.insert(work.Partials.end(), partials.begin(), partials.end());
     work.Assessment = CellAssessment();
     std::vector<std::uint32_t>().swap(work.Large);
     return;
   }
   const TetMesh received = work.ReceivedCells.View();
-  const CellAssessment assessment = AssessAllCells(
-    invoker, received, lattice, table, 1.0, integration == IntegrationMode::Exact);
+  const CellAssessment assessment = AssessAllCells(invoker, received, lattice, table, 1.0,
+    integration == IntegrationMode::Exact, effects.EarlyRayTermination);
   const std::vector<PartialComposite> partials =
     SampleCellsInWindow(invoker, received, assessment.Select(invoker, CellClass::Large),
       assessment.Footprints.data(), keys, table, tile, work.ImageOrder, nullptr, integration,
-      effects);
+      effects, NearestDepths(assessment));
   work.Partials.insert(work.Partials.end(), partials.begin(), partials.end());
   work.ReceivedCells = TetMeshData();
 }
@@ -241,9 +248,10 @@ Image Render(Ranks& ranks, const device::Invoker& invoker, const std::vector<Tet
   // and the cells are classed again once it is known.
   const bool choose = !(threshold >= 1.0);
   timer.ForEachRank(F::AssessSeconds, 0.04, [&](int i) {
-    meshes[i].Validate();
+    meshes[i].Validate(invoker);
     work[i].Assessment =
-      AssessAllCells(invoker, meshes[i], lattice, table, choose ? HUGE_VAL : threshold, exact);
+      AssessAllCells(invoker, meshes[i], lattice, table, choose ? HUGE_VAL : threshold, exact,
+        effects.EarlyRayTermination);
   });
   if (choose)
     timer.Together(F::AssessSeconds, 0.05, [&] {
@@ -270,7 +278,7 @@ Image Render(Ranks& ranks, const device::Invoker& invoker, const std::vector<Tet
   timer.ForEachRank(F::ObjectOrderSamplingSeconds, 0.45, [&](int i) {
     work[i].Partials = SampleCellsInWindow(invoker, meshes[i], work[i].Small,
       work[i].Assessment.Footprints.data(), keys, table, image, work[i].ObjectOrder, nullptr,
-      integration, effects);
+      integration, effects, NearestDepths(work[i].Assessment));
     std::vector<std::uint32_t>().swap(work[i].Small);
   });
   ExchangePartialsAndLargeCells(invoker, ranks, timer, tiling, keys, meshes, work);

@@ -129,8 +129,7 @@ float NearestDepth(const TetMesh& mesh, std::uint32_t tet, const SampleLattice& 
   double nearest = HUGE_VAL;
   for (int i = 0; i < 4; ++i)
     nearest = std::min(nearest, Dot(mesh.Point(c[i]) - lattice.Eye, lattice.Forward));
-  const float down = float(nearest);
-  return double(down) > nearest ? std::nextafter(down, -HUGE_VALF) : down;
+  return DepthRoundedDown(nearest);
 }
 
 /// The cells of a tile (count in all) sampled before the next following of its rays, after a
@@ -154,17 +153,21 @@ std::uint32_t SortableKey(float v)
 }
 
 /// Early ray termination: the cells front to back by the depth of their nearest vertex (a stable
-/// sort, so ties keep their order), and that depth in nearest, indexed by tetrahedron id. Binned
-/// in this order, every tile's cells are front to back.
+/// sort, so ties keep their order). known: that depth of every cell, indexed by tetrahedron id,
+/// as the assessment found it (CellAssessment::NearestDepths); null: it is computed here, into
+/// nearest. Binned in this order, every tile's cells are front to back.
 std::vector<std::uint32_t> FrontToBack(const device::Invoker& invoker, const TetMesh& mesh,
-  const std::vector<std::uint32_t>& cells, const SampleLattice& lattice,
+  const std::vector<std::uint32_t>& cells, const SampleLattice& lattice, const float* known,
   std::vector<float>& nearest)
 {
-  nearest.assign(mesh.NumberOfTets, 0.f);
+  if (!known)
+    nearest.assign(mesh.NumberOfTets, 0.f);
   std::vector<std::uint32_t> keys(cells.size()), ordered(cells);
   invoker(cells.size(), [&](std::size_t i) {
-    nearest[cells[i]] = NearestDepth(mesh, cells[i], lattice);
-    keys[i] = SortableKey(nearest[cells[i]]);
+    const float depth = known ? known[cells[i]] : NearestDepth(mesh, cells[i], lattice);
+    if (!known)
+      nearest[cells[i]] = depth;
+    keys[i] = SortableKey(depth);
   });
   invoker.SortByKey(keys, ordered);
   return ordered;
@@ -531,11 +534,28 @@ IntegrationMode ParseIntegrationMode(const std::string& name)
   throw Error("unknown integration mode '" + name + "': use sampled or exact");
 }
 
+bool SomeRayCanTerminate(const SampleLattice& lattice, const TransferFunctionTable& table)
+{
+  double extinction = 0.0; // the most negative log2(1 - opacity) a unit distance
+  for (int i = 0; i < TransferFunctionTable::TableSize; ++i)
+    extinction = std::min(extinction, double(table.Entry(i)[3]));
+  double longest = 0.0; // the longest ray direction, at a corner of the image
+  for (const int x : { 0, lattice.Width - 1 })
+    for (const int y : { 0, lattice.Height - 1 })
+      longest = std::max(longest, Length(lattice.RayDirection(x, y)));
+  const double units =
+    double(lattice.SamplesPerRay) * lattice.Step * longest / table.GetUnitDistance();
+  // A hair of margin for the rounding of the sums along a ray; an infinite or NaN product (an
+  // opaque entry, a vanishing unit distance) can terminate.
+  const double least = extinction * units * (1.0 + 1e-6);
+  return !(least > std::log2(TerminationTransmittance));
+}
+
 std::vector<PartialComposite> SampleCellsInWindow(const device::Invoker& invoker,
   const TetMesh& mesh, const std::vector<std::uint32_t>& cells, const CellFootprint* footprints,
   const SampleLattice& lattice, const TransferFunctionTable& table, const PixelWindow& window,
   SamplingCounters& counters, const ProgressCallback& progress, IntegrationMode integration,
-  const Effects& effects)
+  const Effects& effects, const float* nearestDepths)
 {
   if (window.Empty() || cells.empty())
     return {};
@@ -564,8 +584,9 @@ std::vector<PartialComposite> SampleCellsInWindow(const device::Invoker& invoker
   const Clock::time_point ordering = Clock::now();
   std::vector<float> nearest;
   const std::vector<std::uint32_t> ordered = effects.EarlyRayTermination
-    ? FrontToBack(invoker, mesh, cells, lattice, nearest)
+    ? FrontToBack(invoker, mesh, cells, lattice, nearestDepths, nearest)
     : std::vector<std::uint32_t>();
+  const float* nearestDepth = nearestDepths ? nearestDepths : nearest.data();
   const double orderingSeconds = Seconds(ordering, Clock::now());
   const std::vector<std::uint32_t>& binned = effects.EarlyRayTermination ? ordered : cells;
   std::vector<std::uint32_t> counts(binned.size()), offsets;
@@ -630,14 +651,14 @@ std::vector<PartialComposite> SampleCellsInWindow(const device::Invoker& invoker
     const TileTimes times = integration == IntegrationMode::Exact
       ? (effects.EarlyRayTermination
             ? TerminatedIntegrateTile(mesh, cellOfPair.data() + tileStart[t],
-                tileStart[t + 1] - tileStart[t], footprints, nearest.data(), lattice, table, tile,
+                tileStart[t + 1] - tileStart[t], footprints, nearestDepth, lattice, table, tile,
                 tilePartials[b], lights)
             : IntegrateTile(mesh, cellOfPair.data() + tileStart[t],
                 tileStart[t + 1] - tileStart[t], footprints, lattice, table, tile,
                 tilePartials[b], lights))
       : effects.EarlyRayTermination
       ? TerminatedSampleTile(mesh, cellOfPair.data() + tileStart[t],
-          tileStart[t + 1] - tileStart[t], footprints, nearest.data(), lattice, table,
+          tileStart[t + 1] - tileStart[t], footprints, nearestDepth, lattice, table,
           leastOpacity.data(), tile, ThreadBuffer(), tilePartials[b], lights)
       : SampleTile(mesh, cellOfPair.data() + tileStart[t], tileStart[t + 1] - tileStart[t],
           footprints, lattice, table, tile, ThreadBuffer(), tilePartials[b], lights);

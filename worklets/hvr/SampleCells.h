@@ -427,6 +427,15 @@ struct Effects
 /// below this (the opacity passes 1 - 1e-4).
 constexpr double TerminationTransmittance = 1e-4;
 
+/// Early ray termination on demand: false when no ray of the lattice can reach opacity
+/// 1 - TerminationTransmittance, so that termination would stop none and cost time for nothing.
+/// The bound: the table's largest extinction (its most negative log2(1 - opacity) a unit
+/// distance, which neither the lookup's interpolation nor the exact mode's linear pieces exceed)
+/// over the longest stretch of a ray inside the lattice's depth range (SamplesPerRay x Step at
+/// the image's corner rays, which are the longest), in units of the table's unit distance.
+/// In both integration modes a ray's log2 transmittance is at least that product.
+bool SomeRayCanTerminate(const SampleLattice& lattice, const TransferFunctionTable& table);
+
 /// Side of the square image tiles a thread samples at a time. The tile's sample buffer, the only
 /// memory a pass needs beyond its cell lists and its output, is TileSize^2 x SamplesPerRay floats
 /// a thread: 1 MB at 1000 samples per ray.
@@ -448,11 +457,14 @@ IntegrationMode ParseIntegrationMode(const std::string& name);
 /// footprints is indexed by tetrahedron id. With IntegrationMode::Exact the cells are integrated
 /// exactly instead (IntegrateCells.h, one partial composite a segment, counted in Samples),
 /// lattice is then the ExactKeyLattice. effects: the effects the render calls for (early ray
-/// termination works tile by tile, in both modes: SampleCells.cxx).
+/// termination works tile by tile, in both modes: SampleCells.cxx). nearestDepths: for early
+/// ray termination, the assessment's CellAssessment::NearestDepths, indexed by tetrahedron id, so
+/// that the cells' points are not read again to order them; null: they are computed here.
 std::vector<PartialComposite> SampleCellsInWindow(const device::Invoker& invoker,
   const TetMesh& mesh, const std::vector<std::uint32_t>& cells, const CellFootprint* footprints,
   const SampleLattice& lattice, const TransferFunctionTable& table, const PixelWindow& window,
   SamplingCounters& counters, const ProgressCallback& progress = nullptr,
-  IntegrationMode integration = IntegrationMode::Sampled, const Effects& effects = Effects());
+  IntegrationMode integration = IntegrationMode::Sampled, const Effects& effects = Effects(),
+  const float* nearestDepths = nullptr);
 
 } // namespace hvr

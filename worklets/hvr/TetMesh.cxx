@@ -3,22 +3,60 @@
 #include "TetMesh.h"
 
 #include "Error.h"
+#include "device/Device.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 namespace hvr
 {
 
+namespace
+{
+void CheckArrays(const TetMesh& mesh)
+{
+  if (mesh.NumberOfTets > 0 &&
+    (!mesh.Points || !mesh.Connectivity || !mesh.Scalars || mesh.NumberOfPoints == 0))
+    throw Error("a mesh of " + std::to_string(mesh.NumberOfTets) +
+      " tetrahedra has no points, connectivity or scalars");
+}
+}
+
 void TetMesh::Validate() const
 {
-  if (this->NumberOfTets > 0 &&
-    (!this->Points || !this->Connectivity || !this->Scalars || this->NumberOfPoints == 0))
-    throw Error("a mesh of " + std::to_string(this->NumberOfTets) +
-      " tetrahedra has no points, connectivity or scalars");
-  for (std::size_t i = 0; i < 4 * this->NumberOfTets; ++i)
+  CheckArrays(*this);
+  this->ValidateTets(0, this->NumberOfTets);
+}
+
+void TetMesh::Validate(const device::Invoker& invoker) const
+{
+  CheckArrays(*this);
+  // Each block checked apart; the first block that fails is checked again, alone, so that the
+  // error is the one the serial check gives.
+  const std::size_t block = 1 << 15;
+  const std::size_t blocks = (this->NumberOfTets + block - 1) / block;
+  std::vector<unsigned char> failed(blocks, 0);
+  invoker(blocks, [&](std::size_t b) {
+    try
+    {
+      this->ValidateTets(b * block, std::min(this->NumberOfTets, (b + 1) * block));
+    }
+    catch (const Error&)
+    {
+      failed[b] = 1;
+    }
+  }, 1);
+  for (std::size_t b = 0; b < blocks; ++b)
+    if (failed[b])
+      this->ValidateTets(b * block, std::min(this->NumberOfTets, (b + 1) * block));
+}
+
+void TetMesh::ValidateTets(std::size_t begin, std::size_t end) const
+{
+  for (std::size_t i = 4 * begin; i < 4 * end; ++i)
   {
     const std::int64_t id = this->Connectivity[i];
     // Named only on error: a string for each of millions of ids would cost more than the check.

@@ -16,6 +16,11 @@
 namespace hvr
 {
 
+namespace device
+{
+class Invoker;
+}
+
 struct TetMesh
 {
   const double* Points = nullptr;         ///< 3 per point
@@ -48,6 +53,11 @@ struct TetMesh
   /// [0, NumberOfPoints), or uses a point or scalar that is not finite: the kernels index and
   /// interpolate without checks, so a mesh is checked once where it enters the pipeline.
   void Validate() const;
+  /// Validate in parallel blocks: the same checks and, on failure, the same error (that of the
+  /// first bad tetrahedron).
+  void Validate(const device::Invoker& invoker) const;
+  /// The checks of Validate for the tetrahedra [begin, end) alone, without the null checks.
+  void ValidateTets(std::size_t begin, std::size_t end) const;
 
   /// Bounds of the points the tetrahedra use: {xmin, xmax, ymin, ymax, zmin, zmax}. An empty mesh
   /// gives an inverted box (min = +max double) that a bounds reduction can take as is.
