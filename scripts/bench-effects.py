@@ -9,7 +9,9 @@ nearly-opaque opacity presets, with every effect off, early ray termination on, 
 on all alike; each figure is the median of --repeats. It prints and writes (--output, JSON):
 - TotalSeconds, Samples, EarlyRayTerminationSeconds and ShadingSeconds from hvr-render --timings;
 - shading's cost: the time with it on over the time with it off;
-- the nearly-opaque render's speed-up over the almost-transparent one, termination on;
+- the nearly-opaque render's speed-up over the almost-transparent one, termination on for both,
+  and with the default (auto: on for nearly-opaque, off for almost-transparent), the issue's goal;
+  auto's choice ("early_ray_termination" in the timings);
 - the largest difference termination makes to the image, in float and in 8-bit levels
   (hvraccuracy.read_rgba; the bound is 1e-4 of full scale a channel);
 - with --baseline BIN (another build's hvr-render, for instance one without an effect), whether
@@ -35,7 +37,9 @@ PRESETS = ["almost-transparent", "nearly-opaque"]
 
 # Each variant's hvr-render options ("off": every effect off, as the baseline build renders).
 VARIANTS = {"off": ["--early-termination", "off"], "on": ["--early-termination", "on"],
-            "shading": ["--shading", "on", "--specular", "0.3"], "baseline": []}
+            "auto": ["--early-termination", "auto"],
+            "shading": ["--shading", "on", "--specular", "0.3", "--early-termination", "off"],
+            "baseline": []}
 
 
 def render(binary, size, preset, options, work, tag, integration):
@@ -47,10 +51,13 @@ def render(binary, size, preset, options, work, tag, integration):
     command += options
     subprocess.run(command, check=True, stdout=subprocess.DEVNULL)
     with open(timings) as f:
-        figures = json.load(f)["per_rank"]
-    return raw, {k: figures[k][0] for k in ("TotalSeconds", "Samples",
-                                           "EarlyRayTerminationSeconds", "ShadingSeconds")
-            if k in figures}
+        timings = json.load(f)
+    figures = timings["per_rank"]
+    result = {k: figures[k][0] for k in ("TotalSeconds", "Samples",
+                                         "EarlyRayTerminationSeconds", "ShadingSeconds")
+              if k in figures}
+    result["chosen"] = timings.get("early_ray_termination", "")
+    return raw, result
 
 
 def main():
@@ -68,7 +75,7 @@ def main():
         for size in [int(s) for s in args.sizes.split(",")]:
             runs = {}
             images = {}
-            variants = [(p, t, binary) for p in PRESETS for t in ("off", "on", "shading")]
+            variants = [(p, t, binary) for p in PRESETS for t in ("off", "on", "auto", "shading")]
             if args.baseline:
                 variants += [(p, "baseline", args.baseline) for p in PRESETS]
             for repeat in range(args.repeats):
@@ -87,7 +94,8 @@ def main():
                          "termination_seconds": statistics.median(
                              f.get("EarlyRayTerminationSeconds", 0.0) for f in r),
                          "shading_seconds": statistics.median(
-                             f.get("ShadingSeconds", 0.0) for f in r)}
+                             f.get("ShadingSeconds", 0.0) for f in r),
+                         "early_ray_termination": r[0].get("chosen", "")}
                 off = images[(preset, "off")]
                 image = images[(preset, termination)]
                 entry["max_difference_to_off"] = float(np.abs(image - off).max())
@@ -95,12 +103,13 @@ def main():
                     np.round(np.clip(image, 0, 1) * 255) - np.round(np.clip(off, 0, 1) * 255)).max())
                 entry["bit_identical_to_off"] = bool(np.array_equal(image, off))
                 results.append(entry)
-    print("%5s %-19s %-11s %9s %12s %11s %9s %12s %6s %9s" % (
-        "size", "preset", "variant", "seconds", "samples", "termination", "shading",
+    print("%5s %-19s %-11s %4s %9s %12s %11s %9s %12s %6s %9s" % (
+        "size", "preset", "variant", "ERT", "seconds", "samples", "termination", "shading",
         "max |diff|", "8-bit", "identical"))
     for e in results:
-        print("%5d %-19s %-11s %9.3f %12.0f %11.3f %9.3f %12.2e %6d %9s" % (
-            e["size"], e["preset"], e["termination"], e["total_seconds"], e["samples"],
+        print("%5d %-19s %-11s %4s %9.3f %12.0f %11.3f %9.3f %12.2e %6d %9s" % (
+            e["size"], e["preset"], e["termination"], e["early_ray_termination"],
+            e["total_seconds"], e["samples"],
             e["termination_seconds"], e["shading_seconds"], e["max_difference_to_off"],
             e["max_difference_to_off_8bit"], "yes" if e["bit_identical_to_off"] else "no"))
     summary = []
@@ -108,6 +117,8 @@ def main():
         t = {(e["preset"], e["termination"]): e["total_seconds"] for e in results
              if e["size"] == size}
         line = {"size": size,
+                "opaque_speedup_over_transparent_auto":
+                    t[("almost-transparent", "auto")] / t[("nearly-opaque", "auto")],
                 "opaque_speedup_over_transparent_on":
                     t[("almost-transparent", "on")] / t[("nearly-opaque", "on")],
                 "opaque_speedup_over_transparent_off":
@@ -122,6 +133,8 @@ def main():
             line["off_over_baseline"] = {
                 p: t[(p, "off")] / t[(p, "baseline")] for p in PRESETS}
         summary.append(line)
+        print("%d^2: by default (auto) nearly-opaque is %.2fx faster than almost-transparent"
+              % (size, line["opaque_speedup_over_transparent_auto"]))
         print("%d^2: nearly-opaque with termination is %.2fx faster than almost-transparent "
               "with it (%.2fx than without); termination makes nearly-opaque %.2fx faster and "
               "costs almost-transparent %.3fx"

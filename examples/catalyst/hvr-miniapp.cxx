@@ -82,6 +82,8 @@ in situ by HVR through ParaView Catalyst.
   --size WxH            C++ pipeline image size (default 512x512)
   --samples-per-ray N   C++ pipeline depth samples (default 500)
   --mode M              C++ pipeline: object | image | hybrid (default hybrid)
+  --early-termination auto|on|off
+                        both pipelines' early ray termination (default auto)
   --dump PATTERN        at each output step write the pieces as PATTERN % step + .pvtu
   --help
 )";
@@ -92,6 +94,7 @@ struct Options
   std::string Decomposition = "interleaved", Pipeline = HVR_MINIAPP_CATALYST ? "cxx" : "none";
   std::string Script, Output = "hvr_%06d.png";
   std::string OutputRaw, Dump, Mode = "hybrid";
+  std::string EarlyTermination = "auto"; ///< auto, on or off: the filter's EarlyRayTermination
   bool Help = false;
 };
 
@@ -126,6 +129,13 @@ Options Parse(int argc, char** argv)
       o.Dump = value();
     else if (a == "--mode")
       o.Mode = value();
+    else if (a == "--early-termination")
+    {
+      o.EarlyTermination = value();
+      if (o.EarlyTermination != "auto" && o.EarlyTermination != "on" &&
+        o.EarlyTermination != "off")
+        throw std::runtime_error(a + " takes auto, on or off, not '" + o.EarlyTermination + "'");
+    }
     else if (a == "--size")
       commandline::Size(value(), a, o.Width, o.Height);
     else
@@ -444,6 +454,9 @@ int main(int argc, char** argv)
       // The labels of the plugin's Mode enumeration, in hvr::RenderMode's order.
       const char* const labels[] = { "Object order", "Image order", "Hybrid" };
       setenv("HVR_CATALYST_MODE", labels[int(hvr::ParseRenderMode(options.Mode))], 0);
+      const std::string& termination = options.EarlyTermination;
+      setenv("HVR_CATALYST_EARLY_TERMINATION",
+        termination == "auto" ? "Auto" : (termination == "on" ? "On" : "Off"), 0);
     }
     std::string error;
     if (!hvr::catalyst::Initialize(adaptor, error))
@@ -457,6 +470,11 @@ int main(int argc, char** argv)
       renderer->SetImageSize(options.Width, options.Height);
       renderer->SetSamplesPerRay(options.SamplesPerRay);
       renderer->SetMode(int(hvr::ParseRenderMode(options.Mode)));
+      using R = vtkHybridVolumeRenderer;
+      renderer->SetEarlyRayTermination(options.EarlyTermination == "auto"
+          ? R::EARLY_RAY_TERMINATION_AUTO
+          : (options.EarlyTermination == "on" ? R::EARLY_RAY_TERMINATION_ON
+                                              : R::EARLY_RAY_TERMINATION_OFF));
       renderer->SetInputArrayToProcess(
         0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "temperature");
     }

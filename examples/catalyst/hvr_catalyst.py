@@ -14,6 +14,7 @@ Settings come from the environment, with these defaults:
   HVR_CATALYST_SIZE          image size WxH (512x512)
   HVR_CATALYST_SAMPLES       samples per ray (500)
   HVR_CATALYST_MODE          Object order | Image order | Hybrid (Hybrid)
+  HVR_CATALYST_EARLY_TERMINATION  Auto | On | Off (Auto)
 """
 import os
 
@@ -36,6 +37,7 @@ renderer.Scalars = ["POINTS", os.environ.get("HVR_CATALYST_ARRAY", "temperature"
 renderer.ImageSize = [int(v) for v in os.environ.get("HVR_CATALYST_SIZE", "512x512").split("x")]
 renderer.SamplesPerRay = int(os.environ.get("HVR_CATALYST_SAMPLES", "500"))
 renderer.Mode = os.environ.get("HVR_CATALYST_MODE", "Hybrid")
+renderer.EarlyRayTermination = os.environ.get("HVR_CATALYST_EARLY_TERMINATION", "Auto")
 
 options = catalyst.Options()
 

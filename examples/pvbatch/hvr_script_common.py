@@ -46,6 +46,9 @@ def make_parser(description):
                    help="opacity unit distance (default: ParaView's Scalar Opacity Unit "
                         "Distance for the input, its bounds' diagonal / the cube root of its "
                         "number of cells; 0: the bounds' diagonal / 500, hvr-render's default)")
+    p.add_argument("--early-termination", choices=["auto", "on", "off"], default="auto",
+                   help="early ray termination (default auto: on where the transfer function "
+                        "can make a ray opaque within the data, off elsewhere)")
     p.add_argument("--colormap", default="Cool to Warm",
                    help="ParaView preset name for the array's colour map (default Cool to Warm)")
     p.add_argument("--no-redistribute", action="store_true",
@@ -142,6 +145,7 @@ def make_renderer(source, args):
     renderer.SmallCellThreshold = args.threshold
     renderer.ImageSize = parse_size(args.size)
     renderer.SamplesPerRay = args.samples_per_ray
+    renderer.EarlyRayTermination = args.early_termination.capitalize()
     if args.unit_distance is not None:
         renderer.OpacityUnitDistance = args.unit_distance
     colors, opacity = hvr_paraview.UseArrayTransferFunction(renderer)

@@ -42,7 +42,10 @@ def main():
     env.update(HVR_CATALYST_SIZE="%dx%d" % size, HVR_CATALYST_SAMPLES=str(samples),
                HVR_CATALYST_EVERY=str(EVERY), HVR_CATALYST_OUTPUT=w("python_%06d.png"),
                HVR_CATALYST_OUTPUT_RAW=w("python_%06d.raw"))
-    common = ["--points", "20", "--steps", str(STEPS), "--output-every", str(EVERY)]
+    # Early ray termination off: the in situ images must equal hvr-render's on 1 and 2 ranks,
+    # and with it each rank stops on its own cells (within 1e-4, ctest -R EarlyRay).
+    common = ["--points", "20", "--steps", str(STEPS), "--output-every", str(EVERY),
+              "--early-termination", "off"]
     command = hvrtest.mpiexec(args, 2, [
         "-x", "HVR_CATALYST_SIZE", "-x", "HVR_CATALYST_SAMPLES", "-x", "HVR_CATALYST_EVERY",
         "-x", "HVR_CATALYST_OUTPUT", "-x", "HVR_CATALYST_OUTPUT_RAW", args.miniapp] + common + [
@@ -86,7 +89,7 @@ def main():
         hvrtest.assert_same_image(python, cxx, "step %d: Python pipeline vs C++ pipeline" % step)
         for ranks in (2, 1):
             case = dict(input=w("dump_%06d.pvtu" % step), array="temperature", mode="hybrid",
-                        size=size, samples_per_ray=samples, tf="middle")
+                        size=size, samples_per_ray=samples, tf="middle", early_termination="off")
             outside, _ = hvrtest.cli_reference(args, case, "outside_%06d_%d" % (step, ranks),
                                                ranks=ranks)
             hvrtest.assert_same_image(cxx, outside,

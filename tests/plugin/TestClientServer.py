@@ -131,7 +131,10 @@ def main():
         return
     case = dict(input=os.path.join(args.data_dir, "disk_out_ref.ex2"), array="Temp",
                 mode="hybrid", threshold=8, size=(100, 80), samples_per_ray=250,
-                tf=hvrtest.write_test_preset(os.path.join(args.workdir, "preset.json")))
+                tf=hvrtest.write_test_preset(os.path.join(args.workdir, "preset.json")),
+                # the server's ranks must give the one process's image and samples: off, since
+                # with termination each rank stops on its own cells (within 1e-4)
+                early_termination="off")
     expected, reference = hvrtest.cli_reference(args, case, "cli")
 
     env = hvrtest.environment(args)

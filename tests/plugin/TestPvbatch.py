@@ -26,7 +26,9 @@ def main():
                   dict(input=fire, array="t", mode="hybrid", threshold=8, tf="middle")]
     script = os.path.join(args.examples, "pvbatch", "hvr_render.py")
     for i, case in enumerate(cases):
-        case.update(size=(120, 90), samples_per_ray=250)
+        # Off: N ranks must give the one process's image and samples, and with termination each
+        # rank would stop on its own cells (within 1e-4 of it, as ctest -R EarlyRay asserts).
+        case.update(size=(120, 90), samples_per_ray=250, early_termination="off")
         name = "case%d_%s" % (i, case["mode"])
         expected, reference = hvrtest.cli_reference(args, case, name + "_cli")
         raw = os.path.join(args.workdir, name + "_pvbatch.raw")

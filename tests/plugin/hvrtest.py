@@ -103,6 +103,8 @@ def settings_options(s):
                "--unit-distance", "%.17g" % s.get("unit_distance", 0)]
     if "threshold" in s:
         options += ["--threshold", str(s["threshold"])]
+    if "early_termination" in s:
+        options += ["--early-termination", s["early_termination"]]
     return options
 
 
