@@ -96,6 +96,8 @@ order ray casting. With no --input it renders the built-in MRI head as tetrahedr
   --decomposition D     contiguous | round-robin | spatial | random (default contiguous):
                         how one file's tetrahedra are split over the ranks; each rank
                         converts only its share (a .pvtu under mpiexec: one piece a rank)
+  --tiles T             work | equal (default work): image tiles of about equal estimated
+                        work, chosen for each frame, or equal rectangles (the same image)
   --virtual-ranks N     render as N ranks in this one process (up to 8192): the same phases,
                         exchange, counts and per-rank timings as N MPI ranks
   --output FILE.png     the image (default hvr.png)
@@ -182,7 +184,8 @@ bool WriteTimings(vtkFieldData* fields, const hvr::RenderOptions& o)
     };
     out << "{\n  \"ranks\": " << ranks << ",\n  \"virtual_ranks\": "
         << (o.VirtualRanks > 0 ? "true" : "false") << ",\n  \"mode\": \"" << o.Mode
-        << "\",\n  \"decomposition\": \"" << o.Decomposition << "\",\n  \"threshold\": "
+        << "\",\n  \"tiles\": \"" << o.Tiles << "\",\n  \"decomposition\": \""
+        << o.Decomposition << "\",\n  \"threshold\": "
         << number(array(F::Names[F::SmallCellThreshold])->GetValue(0), false)
         << ",\n  \"size\": [" << o.Width << ", " << o.Height
         << "],\n  \"samples_per_ray\": "

@@ -12,7 +12,6 @@
 #include "vtkHybridVolumeRenderer.h"
 
 #include "hvr/Error.h"
-#include "hvr/ImageTiling.h"
 #include "hvr/ProcessMemory.h"
 #include "hvr/Render.h"
 
@@ -42,6 +41,7 @@ the paper's machine (the Cray XC30 Edison and its Aries network; the source is p
   --ranks N,N,...       rank counts (default 1,8,64,256,1024,3072,8192)
   --modes M,M,...       object, image, hybrid (default all three)
   --cameras C,C,...     camera presets, each rendered in turn (default: --camera's)
+  --tiles T,T,...       work, equal: the image tiles, each in turn (default work)
   --ranks-per-node R    ranks sharing one node's network interface (default 12)
   --latency S           seconds a message (default 1.3e-6)
   --link-bandwidth B    bytes/s of one rank's messages between nodes (default 10e9)
@@ -64,6 +64,7 @@ struct ScaleOptions
   std::vector<int> Ranks = { 1, 8, 64, 256, 1024, 3072, 8192 };
   std::vector<std::string> Modes = { "object", "image", "hybrid" };
   std::vector<std::string> Cameras; ///< empty: the one of the render options
+  std::vector<std::string> Tiles;   ///< tile sizings (hvr::ParseTileSizing)
   int Repeats = 1;
   hvr::NetworkModel Model = hvr::NetworkModel::Edison();
 };
@@ -228,6 +229,12 @@ int main(int argc, char* argv[])
     }
     if (options.Timings.empty())
       options.Timings = "hvr-scale.json";
+    scale.Tiles = Words(options.Tiles);
+    for (const std::string& t : scale.Tiles)
+      hvr::ParseTileSizing(t.c_str());
+    if (scale.Tiles.empty())
+      throw hvr::Error("--tiles needs at least one of work, equal");
+    options.Tiles = scale.Tiles[0];
     options.Threads = 1; // one thread a virtual rank: one core of a node
     options.Quiet = true;
   }
@@ -251,13 +258,15 @@ int main(int argc, char* argv[])
     std::printf("model: %s\n", scale.Model.Source.c_str());
     if (scale.Cameras.empty())
       scale.Cameras.push_back(options.Camera);
-    std::printf("%-9s %7s %-7s %9s %9s %9s %9s %9s %9s %9s %10s %9s %9s %8s\n", "camera",
-      "ranks", "mode", "total", "assess", "object", "partials", "exchange", "image", "composite",
-      "gather", "imbalance", "MB sent", "peak MB");
+    std::printf("%-5s %-9s %7s %-7s %9s %9s %9s %9s %9s %9s %9s %10s %9s %9s %8s\n", "tiles",
+      "camera", "ranks", "mode", "total", "assess", "object", "partials", "exchange", "image",
+      "composite", "gather", "imbalance", "MB sent", "peak MB");
+    for (const std::string& tiles : scale.Tiles)
     for (const std::string& camera : scale.Cameras)
       for (int ranks : scale.Ranks)
         for (const std::string& mode : scale.Modes)
       {
+        filter->SetTileSizing(int(hvr::ParseTileSizing(tiles.c_str())));
         if (camera.find(',') == std::string::npos)
           filter->SetCameraMode(
             vtkHybridVolumeRenderer::CAMERA_ZOOM_OUT + int(hvr::ParseCameraPreset(camera)));
@@ -274,41 +283,65 @@ int main(int argc, char* argv[])
         }
         const double wall =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        const hvr::ImageTiling tiling(options.Width, options.Height, ranks);
+        // The gather moves each rank's tile, 4 floats a pixel.
         std::vector<double> tileBytes(ranks);
         for (int r = 0; r < ranks; ++r)
-        {
-          const hvr::PixelWindow w = tiling.Tile(r);
-          tileBytes[r] = w.Empty() ? 0.0 : 16.0 * double(w.Width()) * double(w.Height());
-        }
+          tileBytes[r] = 16.0 * figures[r].Values[F::TilePixels];
         const std::vector<hvr::ModelledRank> modelled =
           hvr::ModelRanks(figures, filter->GetVirtualRankMessages(), tileBytes, scale.Model);
         std::vector<double> slowest(F::PhaseCount, 0.0);
-        double sum = 0, bytes = 0;
+        double sum = 0, bytes = 0, slowestBeforeGather = 0, sumBeforeGather = 0;
+        int slowestRank = 0;
         for (int r = 0; r < ranks; ++r)
         {
+          if (modelled[r].Phases[F::TotalSeconds] > modelled[slowestRank].Phases[F::TotalSeconds])
+            slowestRank = r;
           for (int p = 0; p < F::PhaseCount; ++p)
             slowest[p] = std::max(slowest[p], modelled[r].Phases[p]);
           sum += modelled[r].Phases[F::TotalSeconds];
           bytes += figures[r].Values[F::BytesSent];
+          const double before =
+            modelled[r].Phases[F::TotalSeconds] - modelled[r].Phases[F::GatherSeconds];
+          slowestBeforeGather = std::max(slowestBeforeGather, before);
+          sumBeforeGather += before;
         }
         const double imbalance = sum > 0 ? slowest[F::TotalSeconds] / (sum / ranks) : 1.0;
+        // The same without the gather, which falls mostly on rank 0 (it receives the whole
+        // image): how much of the imbalance the tiles could have balanced.
+        const double imbalanceBeforeGather =
+          sumBeforeGather > 0 ? slowestBeforeGather / (sumBeforeGather / ranks) : 1.0;
         const double peak = PeakResidentMegabytes();
-        std::printf("%-9s %7d %-7s %9.4f %9.4f %9.4f %9.4f %9.4f %9.4f %9.4f %10.5f %9.3f %9.1f %8.0f\n",
-          camera.c_str(), ranks, mode.c_str(), slowest[F::TotalSeconds], slowest[F::AssessSeconds],
+        std::printf("%-5s %-9s %7d %-7s %9.4f %9.4f %9.4f %9.4f %9.4f %9.4f %9.4f %10.5f %9.3f %9.1f %8.0f\n",
+          tiles.c_str(), camera.c_str(), ranks, mode.c_str(), slowest[F::TotalSeconds], slowest[F::AssessSeconds],
           slowest[F::ObjectOrderSamplingSeconds], slowest[F::PartialCompositeSeconds],
           slowest[F::ExchangeSeconds], slowest[F::ImageOrderSamplingSeconds],
           slowest[F::CompositingSeconds], slowest[F::GatherSeconds], imbalance, bytes / 1e6,
           peak);
         std::fflush(stdout);
-        std::string row = "    {\"camera\": " + Quoted(camera) +
+        std::string row = "    {\"tiles\": " + Quoted(tiles) + ", \"camera\": " + Quoted(camera) +
           ", \"ranks\": " + std::to_string(ranks) + ", \"mode\": \"" + mode +
           "\", \"seconds_to_run\": " + Json(wall) + ", \"peak_resident_mb\": " + Json(peak) +
-          ", \"load_imbalance\": " + Json(imbalance) + ", \"bytes_sent\": " + Json(bytes) +
+          ", \"load_imbalance\": " + Json(imbalance) +
+          ", \"load_imbalance_before_gather\": " + Json(imbalanceBeforeGather) +
+          ", \"bytes_sent\": " + Json(bytes) +
           ", \"threshold\": " + Json(figures[0].Values[F::SmallCellThreshold]) +
           ",\n     \"slowest\": {";
         for (int p = 0; p < F::PhaseCount; ++p)
           row += std::string(p ? ", " : "") + "\"" + F::Names[p] + "\": " + Json(slowest[p]);
+        // The slowest rank's phases beside the mean's: where the imbalance comes from.
+        row += "},\n     \"slowest_rank\": " + std::to_string(slowestRank) +
+          ", \"slowest_rank_phases\": {";
+        for (int p = 0; p < F::PhaseCount; ++p)
+          row += std::string(p ? ", " : "") + "\"" + F::Names[p] + "\": " +
+            Json(modelled[slowestRank].Phases[p]);
+        row += "}, \"mean_phases\": {";
+        for (int p = 0; p < F::PhaseCount; ++p)
+        {
+          double mean = 0;
+          for (int r = 0; r < ranks; ++r)
+            mean += modelled[r].Phases[p] / ranks;
+          row += std::string(p ? ", " : "") + "\"" + F::Names[p] + "\": " + Json(mean);
+        }
         row += "}";
         // Every rank's modelled and measured compute, where there are few enough to list.
         if (ranks <= 16)

@@ -92,6 +92,8 @@ RenderOptions ParseRenderOptions(int argc, char* argv[], const ExtraOption& extr
       o.Threads = commandline::Integer(value(), a);
     else if (a == "--decomposition")
       o.Decomposition = value();
+    else if (a == "--tiles")
+      o.Tiles = value();
     else if (a == "--refine")
       o.Refine = commandline::Integer(value(), a, 0);
     else if (a == "--virtual-ranks")
@@ -125,6 +127,7 @@ void Configure(vtkHybridVolumeRenderer* filter, const RenderOptions& o)
   if (o.Threads < 0)
     throw Error("--threads must be 0 (all cores) or more");
   filter->SetSmallCellThreshold(o.Threshold);
+  filter->SetTileSizing(int(ParseTileSizing(o.Tiles.c_str())));
   filter->SetSamplesPerRay(o.SamplesPerRay);
   filter->SetIntegrationMode(int(ParseIntegrationMode(o.Integration)));
   if (!(o.ErrorTarget >= 0 && o.ErrorTarget < 1))

@@ -19,6 +19,7 @@ struct RenderOptions
   std::string Input, Array, Output = "hvr.png", OutputRaw, Timings, TransferFunction = "middle";
   std::string Camera = "mid-zoom", Mode = "hybrid", Device = "tbb", Decomposition = "contiguous";
   std::string Integration = "sampled";
+  std::string Tiles = "work"; ///< --tiles equal|work (hvr::ParseTileSizing)
   int Stride = 5, SamplesPerRay = 1000, Width = 512, Height = 512, Threads = 0, VirtualRanks = 0;
   int Refine = 0; ///< times the input's tetrahedra are each cut into 8 (hvrRefine.h)
   double Threshold = 0, UnitDistance = 0; ///< Threshold 0: automatic

@@ -434,7 +434,8 @@ int vtkHybridVolumeRenderer::RequestData(
         if (std::this_thread::get_id() == mainThread)
           this->UpdateProgress(f);
       },
-      cellMemory, hvr::IntegrationMode(choice.Integration), effects);
+      cellMemory, hvr::IntegrationMode(choice.Integration), effects,
+      hvr::TileSizing(this->TileSizing));
   }
   catch (const std::exception& e)
   {
@@ -582,7 +583,7 @@ vtkHybridVolumeRenderer::ErrorTargetChoice vtkHybridVolumeRenderer::ChooseForErr
     std::vector<hvr::RankFigures> figures;
     const auto begin = std::chrono::steady_clock::now();
     hvr::Image image = hvr::Render(ranks, invoker, meshes, lattice, table, threshold, transparent,
-      figures, nullptr, cellMemory, integration);
+      figures, nullptr, cellMemory, integration, hvr::Effects(), hvr::TileSizing(this->TileSizing));
     std::vector<double> shared(2 * locals, 0.0);
     shared[1] = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
     if (ranks.Rank(0) == 0 && integration == hvr::IntegrationMode::Sampled)
@@ -675,6 +676,7 @@ void vtkHybridVolumeRenderer::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Device: " << this->Device << "\n";
   os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
   os << indent << "Decomposition: " << this->Decomposition << "\n";
+  os << indent << "TileSizing: " << this->TileSizing << "\n";
   os << indent << "VirtualRanks: " << this->VirtualRanks << "\n";
   os << indent << "RayEndDepths: " << this->RayEndDepths << "\n";
   os << indent << "InputIsLocalPiece: " << this->InputIsLocalPiece << "\n";

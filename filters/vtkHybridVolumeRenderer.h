@@ -260,6 +260,22 @@ public:
   vtkGetMacro(Decomposition, int);
   ///@}
 
+  enum TileSizings
+  {
+    TILES_EQUAL = 0,
+    TILES_BY_WORK = 1
+  };
+
+  ///@{
+  /// How the image is cut into one tile per rank for image order and compositing.
+  /// TILES_BY_WORK (default): for each frame, tiles of about equal estimated work, and less of
+  /// it for the ranks with more object-order work of their own (hvr/TileWork.h), so the ranks
+  /// finish together where the picture covers the image unevenly. TILES_EQUAL: equal
+  /// rectangles, as in the paper (section 3.3.1). The image is the same either way.
+  vtkSetClampMacro(TileSizing, int, TILES_EQUAL, TILES_BY_WORK);
+  vtkGetMacro(TileSizing, int);
+  ///@}
+
   ///@{
   /// With DECOMPOSITION_PIECES: the input already is this rank's piece (as a render view hands a
   /// mapper its data), so the whole of it is asked for rather than piece r of its extent.
@@ -342,6 +358,7 @@ protected:
   int NumberOfThreads = 0;
   double Background[4] = { 0, 0, 0, 0 };
   int Decomposition = DECOMPOSITION_PIECES;
+  int TileSizing = TILES_BY_WORK;
   int VirtualRanks = 0;
   double MemoryLimit = 0.0;
   vtkFloatArray* RayEndDepths = nullptr;

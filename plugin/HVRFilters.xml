@@ -347,6 +347,21 @@
         </Documentation>
       </DoubleVectorProperty>
 
+      <IntVectorProperty name="TileSizing" command="SetTileSizing" number_of_elements="1"
+                         default_values="1" panel_visibility="advanced">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Equal" />
+          <Entry value="1" text="By work" />
+        </EnumerationDomain>
+        <Documentation>
+          How the image is cut into one tile per rank for image-order sampling and compositing.
+          By work (default): for each frame, tiles of about equal estimated work, smaller for
+          the ranks with more object-order work of their own, so the ranks finish together
+          where the data covers the image unevenly. Equal: equal rectangles, as in the paper.
+          The image is the same either way.
+        </Documentation>
+      </IntVectorProperty>
+
       <DoubleVectorProperty name="MemoryLimit" command="SetMemoryLimit" number_of_elements="1"
                             default_values="0" panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="0" />

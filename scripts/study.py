@@ -99,14 +99,15 @@ class Runner:
     def options(self, dataset_options):
         return [self.fire if o == "FIRE" else o for o in dataset_options]
 
-    def scale_run(self, dataset_options, cameras, ranks, size, samples, tf="middle"):
-        """hvr-scale over cameras x ranks x modes; returns its result rows."""
+    def scale_run(self, dataset_options, cameras, ranks, size, samples, tf="middle",
+                  tiles="work"):
+        """hvr-scale over tilings x cameras x ranks x modes; returns its result rows."""
         self.count += 1
         out = os.path.join(self.work, "scale-%d.json" % self.count)
         command = [self.scale] + self.options(dataset_options) + [
             "--cameras", ",".join(cameras), "--ranks", ",".join(str(r) for r in ranks),
             "--size", size, "--samples-per-ray", samples, "--tf", tf,
-            "--repeats", str(self.repeats), "--timings", out]
+            "--tiles", tiles, "--repeats", str(self.repeats), "--timings", out]
         print("  " + " ".join(command[1:]))
         sys.stdout.flush()
         subprocess.run(command, check=True, stdout=subprocess.DEVNULL)
@@ -127,11 +128,13 @@ class Runner:
         return json.load(open(out))
 
 
-def pick(rows, camera, ranks, mode):
+def pick(rows, camera, ranks, mode, tiles="work"):
+    """The row of one scene; tiles: work-sized (the default) or equal image tiles."""
     for r in rows:
-        if r["camera"] == camera and r["ranks"] == ranks and r["mode"] == mode:
+        if (r["camera"] == camera and r["ranks"] == ranks and r["mode"] == mode
+                and r.get("tiles", "work") == tiles):
             return r
-    raise KeyError((camera, ranks, mode))
+    raise KeyError((camera, ranks, mode, tiles))
 
 
 def seconds(v):
@@ -155,7 +158,8 @@ def run(args):
 
     print("scaling: %s at %s, every camera, ranks %s" % (p["base"], p["scaling_size"], p["ranks"]))
     study["scaling"], model = runner.scale_run(base_options, CAMERAS, p["ranks"],
-                                               p["scaling_size"], p["samples"])
+                                               p["scaling_size"], p["samples"],
+                                               tiles="work,equal")
     study["model"] = model
 
     print("data sets at %d ranks" % p["base_ranks"])
@@ -376,6 +380,33 @@ def write_doc(study, path, images_dir, prefix, command):
     out.append(table(["camera", "ranks", "OO", "HB", "IO", "OO imbalance", "HB imbalance",
                       "IO imbalance", "HB / min"], rows))
 
+    # Equal tiles against work-sized ones.
+    out.append("\n## Image tiles sized by work against equal tiles, modelled\n")
+    out.append("The same runs with the paper's equal tiles (`--tiles equal`): the slowest rank's "
+               "total and the load imbalance with equal tiles, then with tiles sized by each "
+               "frame's estimated work (the default, the table above). \"HB imbalance before "
+               "the gather\" leaves out the last phase, which falls mostly on rank 0: it "
+               "receives the whole image.\n")
+    rows = []
+    for camera in CAMERAS:
+        for ranks in p["ranks"]:
+            if ranks < 256 and ranks != p["ranks"][-1]:
+                continue
+            cells = [camera, ranks]
+            for m in ("object", "hybrid", "image"):
+                e, w = (pick(study["scaling"], camera, ranks, m, t) for t in ("equal", "work"))
+                cells += [seconds(e["slowest"]["TotalSeconds"]),
+                          seconds(w["slowest"]["TotalSeconds"]),
+                          "%.2f" % e["load_imbalance"], "%.2f" % w["load_imbalance"]]
+            w = pick(study["scaling"], camera, ranks, "hybrid")
+            cells.append("%.2f" % w.get("load_imbalance_before_gather", w["load_imbalance"]))
+            rows.append(cells)
+    header = ["camera", "ranks"]
+    for m in ("OO", "HB", "IO"):
+        header += ["%s equal" % m, "%s work" % m, "%s imbalance equal" % m,
+                   "%s imbalance work" % m]
+    out.append(table(header + ["HB imbalance before the gather"], rows))
+
     # Real runs.
     out.append("\n## Real MPI ranks beside the model\n")
     out.append("%s at %s, one thread a rank. With more ranks than this machine's 2 cores the "
@@ -419,6 +450,12 @@ def write_doc(study, path, images_dir, prefix, command):
                    "(%d scenes), the hybrid's is at most 1.2 in %d (the issue's goal: all); "
                    "its largest there is %.2f." % (len(imbalanced), len(good),
                                                     max(x[3] for x in imbalanced)))
+        before = [pick(study["scaling"], c, n_, "hybrid").get("load_imbalance_before_gather")
+                  for c, n_, _, _ in imbalanced]
+        if all(b is not None for b in before):
+            out.append("- Leaving out the gather (rank 0 receives the whole image), the hybrid's "
+                       "imbalance is at most 1.2 in %d of those %d scenes; its largest is %.2f."
+                       % (sum(b <= 1.2 for b in before), len(before), max(before)))
     paper_ratios = [ratio_text(v) for c in CAMERAS for v in PAPER_DATASETS[c].values()]
     out.append("- In the paper's Tables 3 to 6 the hybrid is at most %.2f times the better "
                "fixed mode (Enzo-1M at mid-zoom)." % max(paper_ratios))

@@ -9,12 +9,14 @@ add_library(hvrWorklets STATIC
   hvr/ErrorEstimate.cxx
   hvr/Exchange.cxx
   hvr/Gather.cxx
+  hvr/ImageTiling.cxx
   hvr/PhaseTimer.cxx
   hvr/Render.cxx
   hvr/SampleCells.cxx
   hvr/SampleLattice.cxx
   hvr/Shading.cxx
   hvr/ThresholdModel.cxx
+  hvr/TileWork.cxx
   hvr/TetMesh.cxx
   hvr/TransferFunction.cxx
   hvr/VirtualRanks.cxx)

@@ -84,6 +84,7 @@ struct Settings
   std::string Array;
   int Decomposition = vtkHybridVolumeRenderer::DECOMPOSITION_PIECES;
   int VirtualRanks = 0;
+  int TileSizing = vtkHybridVolumeRenderer::TILES_BY_WORK;
 };
 
 inline void ErrorToString(vtkObject*, unsigned long, void* self, void* data)
@@ -109,6 +110,7 @@ inline Rendered RunFilter(
   filter->SetOpacityPreset(s.Opacity);
   filter->SetDecomposition(s.Decomposition);
   filter->SetVirtualRanks(s.VirtualRanks);
+  filter->SetTileSizing(s.TileSizing);
   vtkNew<vtkPiecewiseFunction> constant;
   if (s.ConstantOpacity > 0)
   {

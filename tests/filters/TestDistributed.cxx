@@ -210,6 +210,44 @@ TEST(Distributed, UnevenAndTinyImages)
   }
 }
 
+/// Tiles sized by work on N MPI ranks give the image and the samples that equal tiles give in one
+/// process, in object, image and hybrid order; every rank's tile has the pixels it has on N
+/// virtual ranks (the ranks agree on the tiling), and the tiles hold every pixel once.
+TEST(Distributed, WorkSizedTilesGiveTheEqualTilesImage)
+{
+  auto fire = FireRoom();
+  vtkNew<vtkDummyController> alone;
+  Settings s;
+  s.Array = "t";
+  s.Decomposition = vtkHybridVolumeRenderer::DECOMPOSITION_CONTIGUOUS;
+  for (const auto& [mode, threshold] : std::vector<std::pair<int, double>>{
+         { vtkHybridVolumeRenderer::OBJECT_ORDER, 0.0 },
+         { vtkHybridVolumeRenderer::IMAGE_ORDER, 0.0 }, { vtkHybridVolumeRenderer::HYBRID, 0.0 },
+         { vtkHybridVolumeRenderer::HYBRID, 16.0 } })
+  {
+    SCOPED_TRACE("mode " + std::to_string(mode) + ", threshold " + std::to_string(threshold));
+    s.Mode = mode;
+    s.Threshold = threshold;
+    s.TileSizing = vtkHybridVolumeRenderer::TILES_BY_WORK;
+    s.VirtualRanks = 0;
+    const Rendered work = RunFilter(fire, s);
+    ASSERT_TRUE(work.Ok) << work.Error;
+    if (Rank() != 0)
+      continue;
+    s.VirtualRanks = RankCount();
+    const Rendered virtualWork = RunFilter(fire, s, alone);
+    s.VirtualRanks = 0;
+    s.TileSizing = vtkHybridVolumeRenderer::TILES_EQUAL;
+    const Rendered equal = RunFilter(fire, s, alone);
+    ASSERT_TRUE(virtualWork.Ok && equal.Ok) << virtualWork.Error << equal.Error;
+    EXPECT_LE(MaxDifference(work.Rgba, equal.Rgba), 1e-5);
+    EXPECT_GT(Total(equal.Rgba), 0.0);
+    EXPECT_EQ(work.Sum("Samples"), equal.Figure("Samples"));
+    EXPECT_EQ(work.PerRank("TilePixels"), virtualWork.PerRank("TilePixels"));
+    EXPECT_EQ(work.Sum("TilePixels"), double(s.Width) * s.Height);
+  }
+}
+
 /// The whole input on every rank, split by each decomposition: N MPI ranks, N virtual ranks in
 /// one process and one process give the same image, and every count of every rank is the same
 /// in the N MPI ranks and the N virtual ranks.
@@ -253,9 +291,12 @@ TEST(Distributed, VirtualRanksMatchMpiRanksInImageAndEveryCount)
   s.Threshold = 16;
   ExpectVirtualRanksMatchMpiRanks(FireRoom(), s);
   // The threshold chosen for the frame: the same on every rank, and the same for N virtual
-  // ranks as for N MPI ranks (it is one of the counts compared).
+  // ranks as for N MPI ranks (it is one of the counts compared), with either tiling.
   s.Threshold = 0;
   ExpectVirtualRanksMatchMpiRanks(FireRoom(), s);
+  s.TileSizing = vtkHybridVolumeRenderer::TILES_EQUAL;
+  ExpectVirtualRanksMatchMpiRanks(FireRoom(), s);
+  s.TileSizing = vtkHybridVolumeRenderer::TILES_BY_WORK;
   Settings head;
   head.Width = 64;
   head.Height = 48;

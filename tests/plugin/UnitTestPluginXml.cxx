@@ -67,6 +67,7 @@ std::map<std::string, std::function<Values(vtkHybridVolumeRenderer*)>> Getters()
     { "SetNumberOfThreads", [](F* f) { return Values{ double(f->GetNumberOfThreads()) }; } },
     { "SetBackground", [](F* f) { return Vector<4>(f->GetBackground()); } },
     { "SetMemoryLimit", [](F* f) { return Values{ f->GetMemoryLimit() }; } },
+    { "SetTileSizing", [](F* f) { return Values{ double(f->GetTileSizing()) }; } },
   };
 }
 

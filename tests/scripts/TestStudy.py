@@ -87,6 +87,18 @@ def main():
         assert row[2:5] == [seconds(v) for v in values], row
         checked += 3
 
+    # Equal tiles against work-sized ones: each total and imbalance as measured.
+    rows = found["Image tiles sized by work against equal tiles, modelled"]
+    assert len(rows) > 0, rows
+    for row in rows:
+        camera, ranks = row[0], int(row[1])
+        for i, m in enumerate(("object", "hybrid", "image")):
+            e, w = (pick(study["scaling"], camera, ranks, m, t) for t in ("equal", "work"))
+            assert row[2 + 4 * i:6 + 4 * i] == [
+                seconds(e["slowest"]["TotalSeconds"]), seconds(w["slowest"]["TotalSeconds"]),
+                "%.2f" % e["load_imbalance"], "%.2f" % w["load_imbalance"]], row
+            checked += 4
+
     # The real runs: each one's total as measured.
     rows = found["Real MPI ranks beside the model"]
     assert len(rows) == len(study["real"]) > 0, rows

@@ -53,11 +53,13 @@ inline TransferFunction Constant(double minimum, double maximum, double opacity,
 
 /// The pipeline on ranks virtual ranks, the tetrahedra dealt out round robin (every rank's cells
 /// scattered over the whole mesh); samples receives the total sample (exact mode: segment)
-/// count. effects: the effects the render calls for.
+/// count. effects: the effects the render calls for; sizing: how the image is cut into tiles;
+/// figures, if given, receives every rank's figures.
 inline Image RenderOnRanks(const TetMeshData& data, const SampleLattice& lattice,
   const TransferFunctionTable& table, double threshold, IntegrationMode integration,
   double* samples = nullptr, device::DeviceAdapter device = device::DeviceAdapter::Tbb,
-  int ranks = 1, const Effects& effects = Effects())
+  int ranks = 1, const Effects& effects = Effects(), TileSizing sizing = TileSizing::ByWork,
+  std::vector<RankFigures>* figuresOut = nullptr)
 {
   std::vector<TetMeshData> shares(ranks);
   for (int r = 0; r < ranks; ++r)
@@ -75,7 +77,9 @@ inline Image RenderOnRanks(const TetMeshData& data, const SampleLattice& lattice
   std::vector<RankFigures> figures;
   const float transparent[4] = { 0, 0, 0, 0 };
   const Image image = hvr::Render(virtualRanks, device::Invoker(device), views, lattice, table,
-    threshold, transparent, figures, nullptr, 0, integration, effects);
+    threshold, transparent, figures, nullptr, 0, integration, effects, sizing);
+  if (figuresOut)
+    *figuresOut = figures;
   if (samples)
   {
     *samples = 0;

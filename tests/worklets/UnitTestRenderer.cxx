@@ -399,9 +399,10 @@ TEST(Memory, TheBudgetCoversWhatARankReceivesAsWellAsWhatItSends)
   const TransferFunctionTable table(Constant(-3.0, 3.0, 0.5, 1, 0.5, 0.2), -3.f, 3.f, 0.5);
   const device::Invoker invoker(device::DeviceAdapter::Tbb);
   auto render = [&](double threshold, double budget, std::vector<RankFigures>& figures) {
+    // Equal tiles: the data lies in rank 0's half of the image, whatever the ranks' work.
     VirtualRanks ranks(2);
     return hvr::Render(ranks, invoker, views, lattice, table, threshold, Transparent, figures,
-      nullptr, budget, IntegrationMode::Sampled);
+      nullptr, budget, IntegrationMode::Sampled, Effects(), TileSizing::Equal);
   };
   for (const double threshold : { 1.0, Infinity })
   {

@@ -14,7 +14,7 @@ const char* const RankFigures::Names[RankFigures::Count] = { "AssessSeconds",
   "SmallCells", "LargeCells", "CulledCells", "ReceivedCells", "LargeCellsSent", "Samples",
   "PartialCompositesProduced", "PartialCompositesSent", "PartialCompositesReceived", "BytesSent",
   "BytesReceived", "MessagesSent", "MessagesReceived", "EstimatedBytesSent",
-  "EstimatedBytesReceived", "SmallCellThreshold" };
+  "EstimatedBytesReceived", "SmallCellThreshold", "TilePixels" };
 
 std::string RankFigures::PhaseName(int phase)
 {

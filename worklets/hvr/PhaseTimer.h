@@ -55,6 +55,7 @@ struct RankFigures
     EstimatedBytesSent,
     EstimatedBytesReceived,
     SmallCellThreshold, ///< the threshold the frame used (the same on every rank)
+    TilePixels,         ///< the pixels of the rank's image tile
     Count
   };
   static constexpr int PhaseCount = TotalSeconds + 1; ///< the metrics that are times

@@ -12,6 +12,7 @@
 #include "RankWork.h"
 #include "SampleCells.h"
 #include "ThresholdModel.h"
+#include "TileWork.h"
 
 #include <algorithm>
 #include <cmath>
@@ -225,13 +226,13 @@ void RecordFigures(const std::vector<RankWork>& work, PhaseTimer& timer)
 Image Render(Ranks& ranks, const device::Invoker& invoker, const std::vector<TetMesh>& meshes,
   const SampleLattice& lattice, const TransferFunctionTable& table, double threshold,
   const float background[4], std::vector<RankFigures>& figures, const ProgressCallback& progress,
-  double cellMemoryBytes, IntegrationMode integration, const Effects& effects)
+  double cellMemoryBytes, IntegrationMode integration, const Effects& effects, TileSizing sizing)
 {
   // The exact mode keys its partial composites on a finer lattice (IntegrateCells.h) and
   // assesses cells on the requested one, so the hybrid threshold keeps its meaning.
   const bool exact = integration == IntegrationMode::Exact;
   const SampleLattice keys = exact ? ExactKeyLattice(lattice) : lattice;
-  const ImageTiling tiling(lattice.Width, lattice.Height, ranks.Size());
+  const ImageTiling equal(lattice.Width, lattice.Height, ranks.Size());
   const PixelWindow image{ 0, 0, lattice.Width, lattice.Height };
   std::vector<RankWork> work(ranks.LocalCount());
   PhaseTimer timer(ranks, progress);
@@ -245,19 +246,36 @@ Image Render(Ranks& ranks, const device::Invoker& invoker, const std::vector<Tet
     work[i].Assessment =
       AssessAllCells(invoker, meshes[i], lattice, table, choose ? HUGE_VAL : threshold, exact);
   });
+  std::vector<const CellAssessment*> assessments;
+  for (const RankWork& w : work)
+    assessments.push_back(&w.Assessment);
   if (choose)
     timer.Together(F::AssessSeconds, 0.05, [&] {
-      std::vector<const CellAssessment*> assessments;
-      for (const RankWork& w : work)
-        assessments.push_back(&w.Assessment);
-      threshold = ThresholdForFrame(ranks, tiling, assessments);
+      threshold = ThresholdForFrame(ranks, equal, assessments, ThresholdCosts(), sizing);
     }, false);
+  // The tiles, from the cells of every rank once each cell's side is known.
+  TileWork tileWork(lattice.Width, lattice.Height, ranks.Size());
+  const bool byWork = sizing == TileSizing::ByWork;
+  timer.ForEachRank(F::AssessSeconds, 0.05, [&](int i) {
+    ListCells(invoker, threshold, choose, work[i], local[i]);
+    if (byWork)
+      tileWork.AddRows(ranks.Rank(i), work[i].Assessment);
+  });
+  ImageTiling tiling = equal;
+  if (byWork)
+  {
+    timer.Together(F::AssessSeconds, 0.05, [&] { tileWork.CutBands(ranks); }, false);
+    timer.ForEachRank(
+      F::AssessSeconds, 0.05, [&](int i) { tileWork.AddColumns(work[i].Assessment); });
+    timer.Together(F::AssessSeconds, 0.05, [&] { tiling = tileWork.CutTiles(ranks); }, false);
+  }
   // What the exchange will move, bounded from every rank's cells, and checked against the
   // memory budget by the ranks that send it and by the one that receives it.
   ExchangeBound bound(tiling, ranks.LocalCount());
   timer.ForEachRank(F::AssessSeconds, 0.05, [&](int i) {
-    ListCells(invoker, threshold, choose, work[i], local[i]);
     bound.Add(i, work[i]);
+    const PixelWindow tile = tiling.Tile(ranks.Rank(i));
+    local[i].Values[F::TilePixels] = tile.Empty() ? 0.0 : double(tile.Width()) * tile.Height();
   });
   timer.Together(F::AssessSeconds, 0.05, [&] { ranks.SumOverProcesses(bound.Incoming); }, false);
   timer.ForEachRank(F::AssessSeconds, 0.05, [&](int i) {

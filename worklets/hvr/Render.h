@@ -3,7 +3,8 @@
 #pragma once
 
 // The paper's pipeline (Fig. 3) over any ranks (Ranks.h), one short function over its phases:
-//   1. assess every cell: small, large or culled (AssessCells.h);
+//   1. assess every cell: small, large or culled (AssessCells.h), and cut the image into tiles
+//      (ImageTiling.h; sized by the estimated work, TileWork.h, unless equal tiles are asked);
 //   2. object-order sampling of the small cells, into partial composites (SampleCells.h);
 //   3. exchange: partial composites to their pixel's owner, large cells to every tile they
 //      overlap (Exchange.h);
@@ -13,6 +14,7 @@
 // Only the exchange and the gather involve other ranks. The bookkeeping is the PhaseTimer's.
 
 #include "Image.h"
+#include "ImageTiling.h"
 #include "PhaseTimer.h"
 #include "Ranks.h"
 #include "SampleCells.h"
@@ -57,11 +59,14 @@ double EffectiveThreshold(RenderMode mode, double threshold);
 /// cellMemoryBytes > 0, a rank whose partial composites and large cells are estimated (from the
 /// assessed footprints) above it fails before sampling. integration: sampled at the lattice's
 /// planes, or exact per cell (IntegrateCells.h; the figures' Samples then count ray segments).
-/// effects: the effects the frame calls for (SampleCells.h), all off by default.
+/// effects: the effects the frame calls for (SampleCells.h), all off by default. sizing: the
+/// image tiles of image order are equal, or sized by the frame's estimated work (TileWork.h); the
+/// image is the same either way.
 Image Render(Ranks& ranks, const device::Invoker& invoker, const std::vector<TetMesh>& meshes,
   const SampleLattice& lattice, const TransferFunctionTable& table, double threshold,
   const float background[4], std::vector<RankFigures>& figures,
   const ProgressCallback& progress = nullptr, double cellMemoryBytes = 0,
-  IntegrationMode integration = IntegrationMode::Sampled, const Effects& effects = Effects());
+  IntegrationMode integration = IntegrationMode::Sampled, const Effects& effects = Effects(),
+  TileSizing sizing = TileSizing::ByWork);
 
 } // namespace hvr

@@ -2,13 +2,17 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "ThresholdModel.h"
 
+#include "TileWork.h"
+
 #include <algorithm>
+#include <cmath>
 
 namespace hvr
 {
 
 double ThresholdForFrame(Ranks& ranks, const ImageTiling& tiling,
-  const std::vector<const CellAssessment*>& assessments, const ThresholdCosts& costs)
+  const std::vector<const CellAssessment*>& assessments, const ThresholdCosts& costs,
+  TileSizing sizing)
 {
   const int J = ThresholdCandidates;
   const std::size_t tiles = std::size_t(tiling.Count());
@@ -50,6 +54,14 @@ double ThresholdForFrame(Ranks& ranks, const ImageTiling& tiling,
     for (int j = 0; j < J; ++j)
       objectOrder[i * J + j] = (sum += small[i * J + j]);
   }
+  // Their sum over the ranks, for tiles sized by work: in whole units of TileWork::QuantumSeconds,
+  // which add up exactly in any order, so the choice is the same for MPI and virtual ranks.
+  std::vector<double> objectOrderSum(J, 0.0);
+  for (std::size_t i = 0; i < assessments.size(); ++i)
+    for (int j = 0; j < J; ++j)
+      objectOrderSum[j] += double(std::llround(objectOrder[i * J + j] / TileWork::QuantumSeconds));
+  if (sizing == TileSizing::ByWork)
+    ranks.SumOverProcesses(objectOrderSum);
   ranks.AllReduce(objectOrder, J, Reduction::Maximum);
   // Image order at candidate j: the cells first small after j (a suffix sum), the busiest tile's.
   ranks.SumOverProcesses(large);
@@ -60,6 +72,17 @@ double ThresholdForFrame(Ranks& ranks, const ImageTiling& tiling,
     for (std::size_t t = 0; t < tiles; ++t)
       busiest = std::max(busiest, tile[t] += large[std::size_t(j) * tiles + t]);
     imageOrder[j - 1] = busiest;
+    if (sizing == TileSizing::ByWork)
+    {
+      double all = 0;
+      for (std::size_t t = 0; t < tiles; ++t)
+        all += tile[t];
+      // The frame as TileWork balances it (ThresholdModel.h): the slowest object-order rank or
+      // the mean of everything, whichever is more; expressed as object order plus the rest.
+      const double level =
+        (objectOrderSum[j - 1] * TileWork::QuantumSeconds + all) / double(tiling.Count());
+      imageOrder[j - 1] = std::max(0.0, level - objectOrder[j - 1]);
+    }
   }
   int best = J - 1;
   for (int j = J - 1; j >= 0; --j)

@@ -1,0 +1,200 @@
+// SPDX-FileCopyrightText: HVR developers
+// SPDX-License-Identifier: BSD-3-Clause
+#include "TileWork.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace hvr
+{
+
+namespace
+{
+std::int64_t Units(double seconds)
+{
+  return std::llround(seconds / TileWork::QuantumSeconds);
+}
+
+/// Sums integer-valued numbers over the processes: exact, so the same in any order.
+void SumUnits(Ranks& ranks, std::vector<std::int64_t>& units)
+{
+  std::vector<double> values(units.begin(), units.end());
+  ranks.SumOverProcesses(values);
+  for (std::size_t i = 0; i < units.size(); ++i)
+    units[i] = std::llround(values[i]);
+}
+} // namespace
+
+TileWork::TileWork(int width, int height, int ranks, const ThresholdCosts& costs)
+  : Width(width)
+  , Height(height)
+  , Size(ranks)
+  , Costs(costs)
+  , RowSteps(std::size_t(std::max(0, height)) + 1, 0)
+  , OwnUnits(std::size_t(ranks), 0)
+  , BandTiles(ImageTiling::BandTilesForWork(width, height, ranks))
+  , TileRanks(ImageTiling::SpreadRanks(ranks))
+{
+}
+
+double TileWork::PixelCost() const
+{
+  // Every pixel of a tile is composited, whatever falls on it, and sent on in the gather by its
+  // owner: a tile of many empty pixels costs its owner little else. What the ranks pass on for
+  // others in the gather's tree is in their own work.
+  return this->Costs.PerTilePixel + (this->Size > 1 ? this->Costs.PerGatheredPixel : 0.0);
+}
+
+void TileWork::CellWork(
+  const CellAssessment& a, std::size_t c, double& perPixel, double& own) const
+{
+  const ThresholdCosts& k = this->Costs;
+  const CellFootprint& f = a.Footprints[c];
+  const double pixels = double(f.X1 - f.X0 + 1) * double(f.Y1 - f.Y0 + 1);
+  const double estimate = a.Estimates[c];
+  // Every pixel of the footprint gets at most one partial composite, sorted and composited by
+  // the pixel's owner: that part of a partial composite's cost moves to the tile.
+  perPixel = k.PerCompositedPartial;
+  if (a.Classes[c] == CellClass::Small)
+    own = k.PerSmallCell + k.PerEstimatedSample * estimate +
+      (k.PerPartialComposite - k.PerCompositedPartial) * pixels;
+  else
+  {
+    own = k.PerCellRecord;
+    perPixel += (k.PerEstimatedSample * estimate + k.PerReceivedCell) / pixels;
+  }
+}
+
+void TileWork::AddRows(int rank, const CellAssessment& a)
+{
+  std::int64_t own = 0;
+  for (std::size_t c = 0; c < a.Classes.size(); ++c)
+  {
+    if (a.Classes[c] == CellClass::Culled)
+      continue;
+    const CellFootprint& f = a.Footprints[c];
+    double perPixel, cellOwn;
+    this->CellWork(a, c, perPixel, cellOwn);
+    own += Units(cellOwn);
+    const std::int64_t row = Units(perPixel * double(f.X1 - f.X0 + 1));
+    this->RowSteps[f.Y0] += row;
+    this->RowSteps[f.Y1 + 1] -= row;
+  }
+  this->OwnUnits[rank] += own;
+}
+
+std::vector<double> TileWork::LevelTargets(const std::vector<double>& own, double pixelWork)
+{
+  // The level L with sum over r of max(0, L - own[r]) = pixelWork: fill the ranks from the least
+  // busy up.
+  std::vector<double> sorted(own);
+  std::sort(sorted.begin(), sorted.end());
+  double level = sorted.empty() ? 0.0 : sorted[0], below = 0; // below: sum of sorted[0..i)
+  for (std::size_t i = 0; i < sorted.size(); ++i)
+  {
+    below += sorted[i];
+    const double next = i + 1 < sorted.size() ? sorted[i + 1] : HUGE_VAL;
+    const double candidate = (pixelWork + below) / double(i + 1);
+    if (candidate <= next)
+    {
+      level = candidate;
+      break;
+    }
+  }
+  std::vector<double> targets(own.size());
+  for (std::size_t r = 0; r < own.size(); ++r)
+    targets[r] = std::max(0.0, level - own[r]);
+  return targets;
+}
+
+void TileWork::CutBands(Ranks& ranks)
+{
+  std::vector<std::int64_t> units(this->RowSteps);
+  units.insert(units.end(), this->OwnUnits.begin(), this->OwnUnits.end());
+  SumUnits(ranks, units);
+  const std::size_t height = std::size_t(std::max(0, this->Height));
+  const double q = QuantumSeconds;
+  const double pixel = this->PixelCost() * double(this->Width);
+  this->RowWork.assign(height, 0.0);
+  std::int64_t running = 0;
+  double pixelWork = 0;
+  for (std::size_t y = 0; y < height; ++y)
+  {
+    running += units[y];
+    this->RowWork[y] = double(running) * q + pixel;
+    pixelWork += this->RowWork[y];
+  }
+  // The gather (Ranks.h): rank r receives the tiles of the other ranks of its branch of the tree,
+  // and sends them on with its own (rank 0 only receives), about their share of the image's
+  // pixels; its own tile's sending is in the pixels' work.
+  this->Own.assign(std::size_t(this->Size), 0.0);
+  const double imagePixels = double(this->Width) * double(height);
+  for (int r = 0; r < this->Size; ++r)
+  {
+    const double others = double(GatherTreeSpan(r, this->Size) - 1);
+    this->Own[r] = double(units[height + 1 + std::size_t(r)]) * q +
+      this->Costs.PerGatheredPixel * imagePixels * (r == 0 ? others : 2 * others) /
+        double(this->Size);
+  }
+  this->Targets = LevelTargets(this->Own, pixelWork);
+  std::vector<double> bandTargets(this->BandTiles.size(), 0.0);
+  for (std::size_t b = 0, t = 0; b < this->BandTiles.size(); ++b)
+    for (int i = 0; i < this->BandTiles[b]; ++i)
+      bandTargets[b] += this->Targets[this->TileRanks[t++]];
+  this->RowEdges = ImageTiling::CutByWork(this->RowWork, bandTargets);
+  this->ColumnSteps.assign(this->BandTiles.size() * (std::size_t(std::max(0, this->Width)) + 1), 0);
+}
+
+void TileWork::AddColumns(const CellAssessment& a)
+{
+  const std::size_t stride = std::size_t(this->Width) + 1;
+  const int bands = int(this->BandTiles.size());
+  for (std::size_t c = 0; c < a.Classes.size(); ++c)
+  {
+    if (a.Classes[c] == CellClass::Culled)
+      continue;
+    const CellFootprint& f = a.Footprints[c];
+    double perPixel, cellOwn;
+    this->CellWork(a, c, perPixel, cellOwn);
+    int b = int(std::upper_bound(this->RowEdges.begin() + 1, this->RowEdges.begin() + bands,
+              f.Y0) - this->RowEdges.begin()) - 1;
+    for (; b < bands && this->RowEdges[b] <= f.Y1; ++b)
+    {
+      const int rows =
+        std::min(f.Y1 + 1, this->RowEdges[b + 1]) - std::max(f.Y0, this->RowEdges[b]);
+      if (rows <= 0)
+        continue;
+      const std::int64_t column = Units(perPixel * double(rows));
+      this->ColumnSteps[b * stride + std::size_t(f.X0)] += column;
+      this->ColumnSteps[b * stride + std::size_t(f.X1) + 1] -= column;
+    }
+  }
+}
+
+ImageTiling TileWork::CutTiles(Ranks& ranks)
+{
+  SumUnits(ranks, this->ColumnSteps);
+  const std::size_t width = std::size_t(std::max(0, this->Width)), stride = width + 1;
+  std::vector<int> columnEdges;
+  std::vector<double> work(width), targets;
+  for (std::size_t b = 0, first = 0; b < this->BandTiles.size(); ++b)
+  {
+    const double pixel = this->PixelCost() * double(this->RowEdges[b + 1] - this->RowEdges[b]);
+    std::int64_t running = 0;
+    for (std::size_t x = 0; x < width; ++x)
+    {
+      running += this->ColumnSteps[b * stride + x];
+      work[x] = double(running) * QuantumSeconds + pixel;
+    }
+    targets.clear();
+    for (int i = 0; i < this->BandTiles[b]; ++i)
+      targets.push_back(this->Targets[this->TileRanks[first++]]);
+    const std::vector<int> edges = ImageTiling::CutByWork(work, targets);
+    columnEdges.insert(columnEdges.end(), edges.begin(), edges.end());
+  }
+  return ImageTiling(
+    this->Width, this->Height, this->BandTiles, this->RowEdges, columnEdges, this->TileRanks);
+}
+
+} // namespace hvr
