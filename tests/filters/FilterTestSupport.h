@@ -89,6 +89,7 @@ struct Settings
   /// cells, would blur by up to 1e-4. The filter's default, Auto, has tests of its own
   /// (EarlyRayTermination.Filter*).
   int EarlyRayTermination = vtkHybridVolumeRenderer::EARLY_RAY_TERMINATION_OFF;
+  int TileSizing = vtkHybridVolumeRenderer::TILES_BY_WORK;
 };
 
 inline void ErrorToString(vtkObject*, unsigned long, void* self, void* data)
@@ -115,6 +116,7 @@ inline Rendered RunFilter(
   filter->SetDecomposition(s.Decomposition);
   filter->SetVirtualRanks(s.VirtualRanks);
   filter->SetEarlyRayTermination(s.EarlyRayTermination);
+  filter->SetTileSizing(s.TileSizing);
   vtkNew<vtkPiecewiseFunction> constant;
   if (s.ConstantOpacity > 0)
   {
