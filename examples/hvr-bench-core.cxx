@@ -289,12 +289,25 @@ int main(int argc, char* argv[])
   // --sampling-only: the large and middle regimes and the breakdown alone, to compare kernel
   // changes quickly (no memory case, no small cells: their figures are then 0).
   bool samplingOnly = false;
+  // --regime large|middle (implies --sampling-only): that regime alone, for a quicker look.
+  std::string only;
   for (int i = 1; i < argc; ++i)
   {
     if (std::string(argv[i]) == "--output" && i + 1 < argc)
       output = argv[++i];
     else if (std::string(argv[i]) == "--sampling-only")
       samplingOnly = true;
+    else if (std::string(argv[i]) == "--regime" && i + 1 < argc)
+    {
+      only = argv[++i];
+      samplingOnly = true;
+      if (only != "large" && only != "middle")
+      {
+        std::fprintf(stderr, "hvr-bench-core: unknown regime '%s': use large or middle\n",
+          only.c_str());
+        return 1;
+      }
+    }
   }
 
   // Peak memory first, while the process holds nothing else: 1024^2 x 1000 of the MRI head.
@@ -312,7 +325,7 @@ int main(int argc, char* argv[])
   // Sampling rate of an image-order render (every visible cell large) at 512^2 x 1000, at 1
   // and 2 threads: the large-cell regime with a coarse head (stride 25, thousands of samples a
   // cell) and the middle regime with the default head (stride 5, tens of samples a cell).
-  const TetMeshData coarse = MriTetrahedra(25);
+  const TetMeshData coarse = only == "middle" ? TetMeshData() : MriTetrahedra(25);
   struct Regime
   {
     const char* Name;
@@ -323,8 +336,9 @@ int main(int argc, char* argv[])
     Breakdown Steps;
   };
   Regime regimes[2] = { { "large", &coarse }, { "middle", &head } };
+  auto skipped = [&](const Regime& regime) { return !only.empty() && only != regime.Name; };
   for (Regime& regime : regimes)
-    for (int threads = 1; threads <= 2; ++threads)
+    for (int threads = 1; threads <= 2 && !skipped(regime); ++threads)
     {
       const Run r = Best(
         3, [&] { return Render(*regime.Mesh, CameraPreset::MidZoom, 512, 1000, 1.0, threads); });
@@ -350,6 +364,8 @@ int main(int argc, char* argv[])
   };
   for (Regime& regime : regimes)
   {
+    if (skipped(regime))
+      continue;
     regime.Steps = MeasureBreakdown(
       *regime.Mesh, CameraPreset::MidZoom, 512, 1000, regime.CompositingSeconds);
     const Breakdown again = MeasureBreakdown(

@@ -142,6 +142,17 @@ struct SampleCells
     const Double4 gx = { g[0].X, g[1].X, g[2].X, g[3].X };
     const Double4 gy = { g[0].Y, g[1].Y, g[2].Y, g[3].Y };
     const Double4 gz = { g[0].Z, g[1].Z, g[2].Z, g[3].Z };
+    // b_i = g_i . D(x, y) with D = Forward + sx(x) Right + sy(y) Up (SampleLattice::RayDirection)
+    // is affine in sx along a row and in sy along a column: b_i = (g_i . Forward + sy g_i . Up)
+    // + sx g_i . Right, a multiply-add a face and pixel once the row's part is known. The
+    // formula depends on the cell and the pixel alone (not on the tile or the footprint), so
+    // every pass, tile and rank that samples the cell at a pixel computes the same b_i.
+    const Vec3& forward = l.Forward;
+    const Vec3& right = l.Right;
+    const Vec3& up = l.Up;
+    const Double4 gForward = (gx * forward.X + gy * forward.Y) + gz * forward.Z;
+    const Double4 gRight = (gx * right.X + gy * right.Y) + gz * right.Z;
+    const Double4 gUp = (gx * up.X + gy * up.Y) + gz * up.Z;
     const Double4 av = { a[0], a[1], a[2], a[3] };
     const Double4 absA = { std::fabs(a[0]), std::fabs(a[1]), std::fabs(a[2]), std::fabs(a[3]) };
     const Double4 one = { 1.0, 1.0, 1.0, 1.0 };
@@ -161,21 +172,24 @@ struct SampleCells
       l.Project(v[i], px[i], py[i], depth);
       clip = depth >= l.Near && std::isfinite(px[i]) && std::isfinite(py[i]);
     }
+    const Silhouette hull = clip ? Silhouette(px, py) : Silhouette();
     std::uint64_t written = 0;
     for (int y = y0; y <= y1; ++y)
     {
       int rx0 = x0, rx1 = x1;
       if (clip)
-        RowSpan(px, py, y, rx0, rx1);
+        RowSpan(hull, y, rx0, rx1);
+      const double sy = ((y + 0.5) * l.TwoOverHeight - 1.0) * l.TanHalfHeight;
+      const Double4 rowB = gForward + sy * gUp;
       for (int x = rx0; x <= rx1; ++x)
       {
-        const Vec3 d = l.RayDirection(x, y);
+        const double sx = ((x + 0.5) * l.TwoOverWidth - 1.0) * l.TanHalfWidth;
         // [enter, leave]: where every l_i >= -tolerance, the candidates. [inner0, inner1]: where
         // every l_i exceeds the largest tolerance Owns could use on this ray, so a sample
         // strictly inside needs no test (Owns would say yes without its exact path).
         // l_i(s) >= t bounds s from below where b_i > 0, from above where b_i < 0; where b_i = 0
         // the ray is parallel to the face, and outside it when a_i < -tolerance.
-        const Double4 bv = (gx * d.X + gy * d.Y) + gz * d.Z;
+        const Double4 bv = rowB + sx * gRight;
         const Double4 absFarB = { std::fabs(farthest * bv[0]), std::fabs(farthest * bv[1]),
           std::fabs(farthest * bv[2]), std::fabs(farthest * bv[3]) };
         const Double4 strict = 1e-9 * ((one + absA) + absFarB);
@@ -217,7 +231,7 @@ struct SampleCells
         int first = std::numeric_limits<int>::max(), last = -1;
         int k = k0;
         for (; k <= k1 && !(l.Depth(k) > inner0); ++k)
-          if (this->Owns(v, av, bv, absA, l.Depth(k), d))
+          if (this->Owns(v, av, bv, absA, l.Depth(k), x, y))
           {
             if (Interpolate)
               column[k] = float(fa + l.Depth(k) * fb);
@@ -258,7 +272,7 @@ struct SampleCells
           written += std::uint64_t(k - middle);
         }
         for (; k <= k1; ++k)
-          if (this->Owns(v, av, bv, absA, l.Depth(k), d))
+          if (this->Owns(v, av, bv, absA, l.Depth(k), x, y))
           {
             if (Interpolate)
               column[k] = float(fa + l.Depth(k) * fb);
@@ -296,6 +310,38 @@ struct SampleCells
     return p < q ? p : q;
   }
 
+  /// The projected tetrahedron, as RowSpan reads it: the four vertices (px, py) in the lanes of
+  /// VertexX and VertexY, and the six segments between them, from point i to point j, in two
+  /// vectors of four lanes (the last two lanes of the second hold a segment that crosses no
+  /// line): their ends' y, the x of the first end and dx / dy. dx / dy is computed once a cell
+  /// rather than once a row and line.
+  struct Silhouette
+  {
+    Double4 VertexX, VertexY;
+    Double4 FromX[2], FromY[2], ToY[2], Slope[2];
+
+    Silhouette() = default;
+    Silhouette(const double px[4], const double py[4])
+    {
+      static constexpr int From[8] = { 0, 0, 0, 1, 1, 2, 0, 0 };
+      static constexpr int To[8] = { 1, 2, 3, 2, 3, 3, 0, 0 };
+      for (int i = 0; i < 4; ++i)
+      {
+        this->VertexX[i] = px[i];
+        this->VertexY[i] = py[i];
+      }
+      for (int e = 0; e < 8; ++e)
+      {
+        const int i = From[e], j = To[e], v = e / 4, lane = e % 4;
+        const bool segment = e < 6;
+        this->FromX[v][lane] = px[i];
+        this->FromY[v][lane] = segment ? py[i] : std::numeric_limits<double>::quiet_NaN();
+        this->ToY[v][lane] = segment ? py[j] : std::numeric_limits<double>::quiet_NaN();
+        this->Slope[v][lane] = segment && py[j] != py[i] ? (px[j] - px[i]) / (py[j] - py[i]) : 0.0;
+      }
+    }
+  };
+
   /// The pixels [x0, x1] of row y, narrowed to those within a margin of the silhouette of the
   /// tetrahedron whose vertices project to (px, py): the convex hull of the four points. A pixel
   /// is kept when its centre lies within Margin (in both x and y) of the hull, that is when x
@@ -304,45 +350,45 @@ struct SampleCells
   /// between the points) with the band's two lines. A row that misses the hull gets x0 > x1.
   /// Any sample the cell owns lies geometrically in the cell (Owns decides exactly), so its
   /// pixel lies in the silhouette up to the rounding of the projection, far below Margin: the
-  /// pixels left out own no sample, and the sample set is the one the whole row gives.
-  static void RowSpan(const double px[4], const double py[4], int y, int& x0, int& x1)
+  /// pixels left out own no sample, and the sample set is the one the whole row gives. The
+  /// extent is the minimum and maximum of the same numbers in any order, computed for all the
+  /// points and segments at once in vector lanes, with no branch.
+  static void RowSpan(const Silhouette& hull, int y, int& x0, int& x1)
   {
     const double low = y - Margin, high = y + Margin;
-    double xmin = HUGE_VAL, xmax = -HUGE_VAL;
-    for (int i = 0; i < 4; ++i)
-    {
-      if (py[i] >= low && py[i] <= high)
+    const Double4 huge = { HUGE_VAL, HUGE_VAL, HUGE_VAL, HUGE_VAL };
+    const auto inBand = (hull.VertexY >= low) & (hull.VertexY <= high);
+    Double4 xmin = inBand ? hull.VertexX : huge;
+    Double4 xmax = inBand ? hull.VertexX : -huge;
+    for (int v = 0; v < 2; ++v)
+      for (const double line : { low, high })
       {
-        xmin = px[i] < xmin ? px[i] : xmin;
-        xmax = px[i] > xmax ? px[i] : xmax;
+        const Double4 x = hull.FromX[v] + (line - hull.FromY[v]) * hull.Slope[v];
+        const auto crosses = ((hull.FromY[v] < line) & (hull.ToY[v] > line)) |
+          ((hull.FromY[v] > line) & (hull.ToY[v] < line));
+        const Double4 lower = crosses ? x : huge, upper = crosses ? x : -huge;
+        xmin = lower < xmin ? lower : xmin;
+        xmax = upper > xmax ? upper : xmax;
       }
-      for (int j = i + 1; j < 4; ++j)
-        for (const double line : { low, high })
-          if ((py[i] < line && py[j] > line) || (py[i] > line && py[j] < line))
-          {
-            const double x = px[i] + (line - py[i]) * ((px[j] - px[i]) / (py[j] - py[i]));
-            xmin = x < xmin ? x : xmin;
-            xmax = x > xmax ? x : xmax;
-          }
-    }
-    if (!(xmin <= xmax))
+    const double left = Min4(xmin), right = Max4(xmax);
+    if (!(left <= right))
     {
       x1 = x0 - 1;
       return;
     }
-    x0 = std::max(x0, CeilClamped(xmin - Margin, x0, x1 + 1));
-    x1 = std::min(x1, FloorClamped(xmax + Margin, x0 - 1, x1));
+    x0 = std::max(x0, CeilClamped(left - Margin, x0, x1 + 1));
+    x1 = std::min(x1, FloorClamped(right + Margin, x0 - 1, x1));
   }
 
   /// RowSpan's margin in pixels: a thousand times the footprint's (AssessCells.h), which the
   /// sampling already relies on at the footprint's edges.
   static constexpr double Margin = 1e-3;
 
-  /// Does the tetrahedron own the sample at depth s on ray d? a, b: the four a_i and b_i, absA
-  /// the |a_i|. The first test runs on the four lanes at once, with the same operations on each
+  /// Does the tetrahedron own the sample at depth s on the ray of pixel (x, y)? a, b: the four
+  /// a_i and b_i, absA the |a_i|. The first test runs on the four lanes at once, with the same operations on each
   /// as on a scalar.
   bool Owns(const Vec3 v[4], const Double4& av, const Double4& bv, const Double4& absA, double s,
-    const Vec3& d) const
+    int x, int y) const
   {
     const Double4 sb = s * bv;
     const Double4 lambda = av + sb;
@@ -356,7 +402,7 @@ struct SampleCells
       return true;
     const double a[4] = { av[0], av[1], av[2], av[3] };
     const double b[4] = { bv[0], bv[1], bv[2], bv[3] };
-    const Vec3 p = this->Lattice.SamplePoint(d, s);
+    const Vec3 p = this->Lattice.SamplePoint(this->Lattice.RayDirection(x, y), s);
     for (int i = 0; i < 4; ++i)
     {
       const double lambda = a[i] + s * b[i];
