@@ -337,7 +337,8 @@ struct SampleCells
         this->FromX[v][lane] = px[i];
         this->FromY[v][lane] = segment ? py[i] : std::numeric_limits<double>::quiet_NaN();
         this->ToY[v][lane] = segment ? py[j] : std::numeric_limits<double>::quiet_NaN();
-        this->Slope[v][lane] = segment && py[j] != py[i] ? (px[j] - px[i]) / (py[j] - py[i]) : 0.0;
+        this->Slope[v][lane] =
+          segment && py[j] != py[i] ? (px[j] - px[i]) / (py[j] - py[i]) : 0.0;
       }
     }
   };
