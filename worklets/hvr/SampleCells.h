@@ -386,8 +386,8 @@ struct SampleCells
   static constexpr double Margin = 1e-3;
 
   /// Does the tetrahedron own the sample at depth s on the ray of pixel (x, y)? a, b: the four
-  /// a_i and b_i, absA the |a_i|. The first test runs on the four lanes at once, with the same operations on each
-  /// as on a scalar.
+  /// a_i and b_i, absA the |a_i|. The first test runs on the four lanes at once, with the same
+  /// operations on each as on a scalar; the exact path alone needs the ray direction.
   bool Owns(const Vec3 v[4], const Double4& av, const Double4& bv, const Double4& absA, double s,
     int x, int y) const
   {
