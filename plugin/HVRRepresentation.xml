@@ -141,8 +141,9 @@
                             default_values="0">
         <DoubleRangeDomain name="range" min="0" />
         <Documentation>
-          In hybrid mode, cells with fewer estimated samples are small. Default 0: automatic, a
-          256th of the image's pixels.
+          In hybrid mode, cells with fewer estimated samples are small. Default 0: automatic, chosen
+          for each frame by a cost model of each rank's object-order work and each tile's
+          image-order work.
         </Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="HVRDevice" label="Device" command="SetDevice"

@@ -35,7 +35,7 @@ def make_parser(description):
     p.add_argument("--mode", choices=sorted(MODES), default="hybrid")
     p.add_argument("--threshold", type=float, default=0.0,
                    help="small-cell threshold in estimated samples (hybrid mode); default 0: "
-                        "automatic, a 256th of the pixels (1024 at 512x512)")
+                        "automatic, chosen for each frame by a cost model")
     p.add_argument("--size", default="512x512", help="image size WxH (default 512x512)")
     p.add_argument("--samples-per-ray", type=int, default=1000)
     p.add_argument("--tf", default="middle",
