@@ -107,6 +107,21 @@ void AddCell(CellAssessment& a, CellClass kind, float estimate, CellFootprint f)
 }
 } // namespace
 
+// Equal tiles: every pixel in the tile its owner has, a box's overlaps counting each of its
+// pixels once, for images wider and narrower than the tile grid.
+TEST(ImageTiling, EveryPixelInOneTileAndEveryBoxCountedOnce)
+{
+  std::mt19937 rng(7);
+  for (const auto& [width, height, ranks] :
+    std::vector<std::array<int, 3>>{ { 64, 32, 2 }, { 100, 37, 6 }, { 5, 3, 7 }, { 3, 2, 16 },
+      { 512, 512, 3072 }, { 1, 1, 1 } })
+  {
+    SCOPED_TRACE(std::to_string(width) + "x" + std::to_string(height) + " on " +
+      std::to_string(ranks));
+    ExpectEveryPixelInOneTile(ImageTiling(width, height, ranks), ranks, rng);
+  }
+}
+
 TEST(ImageTiling, WorkSizedTilesCoverEveryPixelOnceForAnyWorkAndRankCount)
 {
   std::mt19937 rng(11);

@@ -453,53 +453,6 @@ TEST(Memory, TheBudgetCoversWhatARankReceivesAsWellAsWhatItSends)
   }
 }
 
-// Every pixel lies in the tile its owner has, and a box's overlaps with the tiles count each of
-// its pixels once, for images wider and narrower than the tile grid.
-TEST(ImageTiling, EveryPixelInOneTileAndEveryBoxCountedOnce)
-{
-  std::mt19937 rng(7);
-  for (const auto& [width, height, ranks] :
-    std::vector<std::array<int, 3>>{ { 64, 32, 2 }, { 100, 37, 6 }, { 5, 3, 7 }, { 3, 2, 16 },
-      { 512, 512, 3072 }, { 1, 1, 1 } })
-  {
-    const ImageTiling tiling(width, height, ranks);
-    SCOPED_TRACE(std::to_string(width) + "x" + std::to_string(height) + " on " +
-      std::to_string(ranks));
-    std::vector<int> owner(std::size_t(width) * height, -1);
-    for (int t = 0; t < tiling.Count(); ++t)
-    {
-      const PixelWindow w = tiling.Tile(t);
-      for (int y = w.Y0; y < w.Y1; ++y)
-        for (int x = w.X0; x < w.X1; ++x)
-        {
-          EXPECT_EQ(owner[std::size_t(y) * width + x], -1) << "pixel in two tiles";
-          owner[std::size_t(y) * width + x] = t;
-        }
-    }
-    for (int y = 0; y < height; ++y)
-      for (int x = 0; x < width; ++x)
-        ASSERT_EQ(tiling.Owner(x, y), owner[std::size_t(y) * width + x]) << x << ", " << y;
-    for (int box = 0; box < 200; ++box)
-    {
-      int x0 = int(rng() % width), x1 = int(rng() % width);
-      int y0 = int(rng() % height), y1 = int(rng() % height);
-      if (x1 < x0)
-        std::swap(x0, x1);
-      if (y1 < y0)
-        std::swap(y0, y1);
-      std::vector<double> expected(tiling.Count(), 0.0), counted(tiling.Count(), 0.0);
-      for (int y = y0; y <= y1; ++y)
-        for (int x = x0; x <= x1; ++x)
-          expected[owner[std::size_t(y) * width + x]] += 1;
-      tiling.ForEachOverlap(x0, x1, y0, y1, [&](int t, double pixels) {
-        EXPECT_GT(pixels, 0.0);
-        counted[t] += pixels;
-      });
-      ASSERT_EQ(counted, expected);
-    }
-  }
-}
-
 // The assessment with each point projected once gives every cell the footprint, estimate and
 // class that projecting its own four vertices gives, for every camera preset, the inside one
 // (cells straddling the first plane) included.
