@@ -66,21 +66,28 @@ void TileWork::CellWork(
   }
 }
 
-void TileWork::AddRows(int rank, const CellAssessment& a)
+template <typename Each>
+void TileWork::ForEachVisibleCell(const CellAssessment& a, Each&& each) const
 {
-  std::int64_t own = 0;
   for (std::size_t c = 0; c < a.Classes.size(); ++c)
   {
     if (a.Classes[c] == CellClass::Culled)
       continue;
-    const CellFootprint& f = a.Footprints[c];
-    double perPixel, cellOwn;
-    this->CellWork(a, c, perPixel, cellOwn);
+    double perPixel, own;
+    this->CellWork(a, c, perPixel, own);
+    each(a.Footprints[c], perPixel, own);
+  }
+}
+
+void TileWork::AddRows(int rank, const CellAssessment& a)
+{
+  std::int64_t own = 0;
+  this->ForEachVisibleCell(a, [&](const CellFootprint& f, double perPixel, double cellOwn) {
     own += Units(cellOwn);
     const std::int64_t row = Units(perPixel * double(f.X1 - f.X0 + 1));
     this->RowSteps[f.Y0] += row;
     this->RowSteps[f.Y1 + 1] -= row;
-  }
+  });
   this->OwnUnits[rank] += own;
 }
 
@@ -150,13 +157,7 @@ void TileWork::AddColumns(const CellAssessment& a)
 {
   const std::size_t stride = std::size_t(this->Width) + 1;
   const int bands = int(this->BandTiles.size());
-  for (std::size_t c = 0; c < a.Classes.size(); ++c)
-  {
-    if (a.Classes[c] == CellClass::Culled)
-      continue;
-    const CellFootprint& f = a.Footprints[c];
-    double perPixel, cellOwn;
-    this->CellWork(a, c, perPixel, cellOwn);
+  this->ForEachVisibleCell(a, [&](const CellFootprint& f, double perPixel, double) {
     int b = int(std::upper_bound(this->RowEdges.begin() + 1, this->RowEdges.begin() + bands,
               f.Y0) - this->RowEdges.begin()) - 1;
     for (; b < bands && this->RowEdges[b] <= f.Y1; ++b)
@@ -169,7 +170,7 @@ void TileWork::AddColumns(const CellAssessment& a)
       this->ColumnSteps[b * stride + std::size_t(f.X0)] += column;
       this->ColumnSteps[b * stride + std::size_t(f.X1) + 1] -= column;
     }
-  }
+  });
 }
 
 ImageTiling TileWork::CutTiles(Ranks& ranks)

@@ -65,6 +65,9 @@ private:
   double PixelCost() const;
   /// A visible cell's work at its tile owners, per pixel of its footprint, and at its own rank.
   void CellWork(const CellAssessment& a, std::size_t c, double& perPixel, double& own) const;
+  /// Calls each(footprint, perPixel, own) with CellWork's figures for every visible cell.
+  template <typename Each>
+  void ForEachVisibleCell(const CellAssessment& a, Each&& each) const;
 
   int Width, Height, Size;
   ThresholdCosts Costs;
