@@ -9,9 +9,8 @@ rank counts, and `mpiexec -n N hvr-render --threads 1` for the real ones. The sc
 measurements to study.json and the write-up, tables and plots to docs/study.md and
 docs/images/study-*.png. The paper's own figures (its Tables 2 to 8) stand beside ours.
 
---quick renders a small version of every scene (for the test of the write-up). The full study
-took 35 minutes here, with other work sharing the machine (the issue's bar is 30): most of it is
-the 62 M-tetrahedron series on one core.
+--quick renders a small version of every scene (for the test of the write-up). Each part's
+elapsed time is printed, kept in study.json ("elapsed") and given in the write-up.
 """
 import argparse
 import json
@@ -20,6 +19,7 @@ import os
 import subprocess
 import sys
 import tempfile
+import time
 
 MODES = ("object", "image", "hybrid")
 SHORT = {"object": "OO", "image": "IO", "hybrid": "HB"}
@@ -147,8 +147,33 @@ def ratio_text(values):
     return hb / min(oo, io)
 
 
+class Sections:
+    """The elapsed time of each part of the study, printed as each part ends."""
+
+    def __init__(self):
+        self.start = self.last = time.monotonic()
+        self.elapsed = {}
+
+    def end(self, name):
+        now = time.monotonic()
+        self.elapsed[name] = now - self.last
+        self.last = now
+        print("  (%s: %.0f s)" % (name, self.elapsed[name]))
+        sys.stdout.flush()
+
+    def total(self):
+        return dict(self.elapsed, total=time.monotonic() - self.start)
+
+
+def equal_tile_ranks(ranks):
+    """The rank counts at which the study compares equal tiles with work-sized ones: 256 and more,
+    and the largest (the tables' and the findings' rank counts)."""
+    return [r for r in ranks if r >= 256 or r == ranks[-1]]
+
+
 def run(args):
     p = plan(args.quick)
+    sections = Sections()
     work = tempfile.mkdtemp()
     runner = Runner(args, work, p["repeats"])
     study = {"plan": {k: v for k, v in p.items() if k != "datasets"},
@@ -158,9 +183,14 @@ def run(args):
 
     print("scaling: %s at %s, every camera, ranks %s" % (p["base"], p["scaling_size"], p["ranks"]))
     study["scaling"], model = runner.scale_run(base_options, CAMERAS, p["ranks"],
-                                               p["scaling_size"], p["samples"],
-                                               tiles="work,equal")
+                                               p["scaling_size"], p["samples"])
     study["model"] = model
+    sections.end("scaling")
+    print("equal tiles at ranks %s" % equal_tile_ranks(p["ranks"]))
+    equal, _ = runner.scale_run(base_options, CAMERAS, equal_tile_ranks(p["ranks"]),
+                                p["scaling_size"], p["samples"], tiles="equal")
+    study["scaling"] += equal
+    sections.end("equal tiles")
 
     print("data sets at %d ranks" % p["base_ranks"])
     rows, _ = runner.scale_run(base_options, CAMERAS, [p["base_ranks"]], p["size"], p["samples"])
@@ -172,6 +202,7 @@ def run(args):
             continue
         study["datasets_rows"][name], _ = runner.scale_run(
             options, CAMERAS, [p["base_ranks"]], p["size"], p["samples"])
+        sections.end("data set " + name)
 
     print("image sizes, zoom-in")
     study["sizes_rows"] = {}
@@ -182,6 +213,7 @@ def run(args):
             continue
         study["sizes_rows"][size], _ = runner.scale_run(
             base_options, ["zoom-in"], [p["base_ranks"]], size, p["samples"])
+    sections.end("image sizes")
 
     print("transfer functions, zoom-in")
     study["tfs_rows"] = {}
@@ -192,6 +224,7 @@ def run(args):
             continue
         study["tfs_rows"][tf], _ = runner.scale_run(
             base_options, ["zoom-in"], [p["base_ranks"]], p["size"], p["samples"], tf)
+    sections.end("transfer functions")
 
     print("real MPI ranks %s at %s, one thread a rank, and the model at the same counts" %
           (p["real_ranks"], p["real_size"]))
@@ -210,6 +243,8 @@ def run(args):
                     "real_imbalance": real["load_imbalance"]["TotalSeconds"],
                     "modelled_total": modelled["slowest"]["TotalSeconds"],
                     "modelled_imbalance": modelled["load_imbalance"]})
+    sections.end("real ranks")
+    study["elapsed"] = sections.total()
     return study
 
 
@@ -268,6 +303,10 @@ def write_doc(study, path, images_dir, prefix, command):
                "measured by that run on this 2-core machine, in one process with the scale "
                "model (`hvr-scale`, virtual ranks) or with real MPI processes "
                "(`mpiexec -n N hvr-render --threads 1`).\n" % command)
+    if "elapsed" in study:
+        e = study["elapsed"]
+        out.append("The run took %.0f minutes (%s).\n" % (e["total"] / 60, ", ".join(
+            "%s %.0f s" % (k, v) for k, v in e.items() if k != "total")))
     out.append("## How the paper's machine is modelled\n")
     out.append("- **Ranks.** A modelled rank is one core: each virtual rank runs every phase on "
                "the real kernels with one thread, and its compute is the process CPU time of "
@@ -389,9 +428,7 @@ def write_doc(study, path, images_dir, prefix, command):
                "receives the whole image.\n")
     rows = []
     for camera in CAMERAS:
-        for ranks in p["ranks"]:
-            if ranks < 256 and ranks != p["ranks"][-1]:
-                continue
+        for ranks in equal_tile_ranks(p["ranks"]):
             cells = [camera, ranks]
             for m in ("object", "hybrid", "image"):
                 e, w = (pick(study["scaling"], camera, ranks, m, t) for t in ("equal", "work"))
@@ -425,11 +462,9 @@ def write_doc(study, path, images_dir, prefix, command):
         for name in study["datasets"]:
             scenes.append(("%s, %s" % (name, camera), totals(study["datasets_rows"][name],
                                                               camera, n)))
-        for ranks in p["ranks"]:
-            if ranks >= 256 or ranks == p["ranks"][-1]:
-                scenes.append(("%s at %s, %s, %d ranks" % (base, p["scaling_size"], camera,
-                                                           ranks),
-                               totals(study["scaling"], camera, ranks)))
+        for ranks in equal_tile_ranks(p["ranks"]):
+            scenes.append(("%s at %s, %s, %d ranks" % (base, p["scaling_size"], camera, ranks),
+                           totals(study["scaling"], camera, ranks)))
     within = [s for s, v in scenes if ratio_text(v) <= 1.1]
     worst = max(scenes, key=lambda s: ratio_text(s[1]))
     out.append("- The hybrid is within 10 %% of the better fixed mode in %d of %d scenes "
