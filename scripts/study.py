@@ -74,7 +74,8 @@ def plan(quick):
                     "Fire": (["--input", "FIRE", "--array", "t"], "Ice-6M")}
         return {"datasets": datasets, "base": "Head-S", "size": "64x64", "scaling_size": "32x32",
                 "sizes": ["32x32", "64x64"], "samples": "100", "ranks": [1, 8, 64],
-                "base_ranks": 64, "real_ranks": [1, 2], "real_size": "64x64", "repeats": 1}
+                "base_ranks": 64, "real_ranks": [1, 2], "real_size": "64x64", "repeats": 1,
+                "scaling_repeats": 1}
     head = ["--mri-stride", "6"]
     fire = ["--input", "FIRE", "--array", "t"]
     datasets = {"Head-1M": (head, "Enzo-1M"), "Head-8M": (head + ["--refine", "1"], "Enzo-10M"),
@@ -85,7 +86,8 @@ def plan(quick):
             "scaling_size": "512x512",
             "sizes": ["256x256", "512x512", "1024x1024"], "samples": "1000",
             "ranks": [1, 8, 64, 256, 1024, 3072, 8192], "base_ranks": 3072,
-            "real_ranks": [1, 2, 4], "real_size": "512x512", "repeats": 2}
+            "real_ranks": [1, 2, 4], "real_size": "512x512", "repeats": 1,
+            "scaling_repeats": 2}
 
 
 class Runner:
@@ -100,14 +102,15 @@ class Runner:
         return [self.fire if o == "FIRE" else o for o in dataset_options]
 
     def scale_run(self, dataset_options, cameras, ranks, size, samples, tf="middle",
-                  tiles="work"):
-        """hvr-scale over tilings x cameras x ranks x modes; returns its result rows."""
+                  tiles="work", repeats=None):
+        """hvr-scale over tilings x cameras x ranks x modes; returns its result rows. repeats:
+        the renders of each scene it keeps the fastest of (default the plan's)."""
         self.count += 1
         out = os.path.join(self.work, "scale-%d.json" % self.count)
         command = [self.scale] + self.options(dataset_options) + [
             "--cameras", ",".join(cameras), "--ranks", ",".join(str(r) for r in ranks),
             "--size", size, "--samples-per-ray", samples, "--tf", tf,
-            "--tiles", tiles, "--repeats", str(self.repeats), "--timings", out]
+            "--tiles", tiles, "--repeats", str(repeats or self.repeats), "--timings", out]
         print("  " + " ".join(command[1:]))
         sys.stdout.flush()
         subprocess.run(command, check=True, stdout=subprocess.DEVNULL)
@@ -139,6 +142,11 @@ def pick(rows, camera, ranks, mode, tiles="work"):
 
 def seconds(v):
     return "%.3f s" % v if v >= 0.01 else "%.4f s" % v
+
+
+def renders(repeats):
+    """What a time is taken from, for --repeats."""
+    return "one render" if repeats == 1 else "the fastest of %d renders" % repeats
 
 
 def ratio_text(values):
@@ -183,12 +191,14 @@ def run(args):
 
     print("scaling: %s at %s, every camera, ranks %s" % (p["base"], p["scaling_size"], p["ranks"]))
     study["scaling"], model = runner.scale_run(base_options, CAMERAS, p["ranks"],
-                                               p["scaling_size"], p["samples"])
+                                               p["scaling_size"], p["samples"],
+                                               repeats=p["scaling_repeats"])
     study["model"] = model
     sections.end("scaling")
     print("equal tiles at ranks %s" % equal_tile_ranks(p["ranks"]))
     equal, _ = runner.scale_run(base_options, CAMERAS, equal_tile_ranks(p["ranks"]),
-                                p["scaling_size"], p["samples"], tiles="equal")
+                                p["scaling_size"], p["samples"], tiles="equal",
+                                repeats=p["scaling_repeats"])
     study["scaling"] += equal
     sections.end("equal tiles")
 
@@ -310,10 +320,11 @@ def write_doc(study, path, images_dir, prefix, command):
     out.append("## How the paper's machine is modelled\n")
     out.append("- **Ranks.** A modelled rank is one core: each virtual rank runs every phase on "
                "the real kernels with one thread, and its compute is the process CPU time of "
-               "that phase, the fastest of %d renders of the scene (`--repeats`: other work on the "
-               "machine only ever adds time). The paper's 256 nodes of 12 cores are %d ranks, "
-               "%d a node (`--ranks-per-node`)." % (
-                   study["plan"]["repeats"], n, model["ranks_per_node"]))
+               "that phase: in the rank series %s of each scene, in the other tables %s "
+               "(`--repeats`: other work on the machine only ever adds time). The paper's 256 "
+               "nodes of 12 cores are %d ranks, %d a node (`--ranks-per-node`)." % (
+                   renders(p.get("scaling_repeats", p["repeats"])), renders(p["repeats"]), n,
+                   model["ranks_per_node"]))
     out.append("- **Network.** The exchange is priced from every message the virtual ranks "
                "sent (bytes, source, destination), the gather from each step of its binomial "
                "tree: latency %.2g s a message, "
