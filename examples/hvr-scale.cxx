@@ -11,6 +11,7 @@
 #include "hvrScaleModel.h"
 #include "vtkHybridVolumeRenderer.h"
 
+#include "hvr/CostFit.h"
 #include "hvr/Error.h"
 #include "hvr/ProcessMemory.h"
 #include "hvr/Render.h"
@@ -54,6 +55,9 @@ the paper's machine (the Cray XC30 Edison and its Aries network; the source is p
                         fastest time (default 1): a shared machine only ever adds time, and
                         the counts must come out the same every time
   --timings FILE.json   where the results go (default hvr-scale.json)
+  --fit-costs FILE.json  also fits the threshold model's costs (hvr::ThresholdCosts) to every
+                        rank of every render, pooled, and to each camera's alone (their range
+                        is the spread), prints them and writes them to FILE.json
 and the scene, as hvr-render takes it: --input, --mri-stride, --refine, --array, --camera, --tf,
 --unit-distance, --size, --samples-per-ray, --threshold, --decomposition (default contiguous:
 each rank reads C/N cells, as in the paper's section 3.2.1).
@@ -66,6 +70,7 @@ struct ScaleOptions
   std::vector<std::string> Cameras; ///< empty: the one of the render options
   std::vector<std::string> Tiles;   ///< tile sizings (hvr::ParseTileSizing)
   int Repeats = 1;
+  std::string FitCosts; ///< where the fitted costs go; empty: no fit
   hvr::NetworkModel Model = hvr::NetworkModel::Edison();
 };
 
@@ -169,6 +174,77 @@ void KeepFastest(const std::vector<hvr::RankFigures>& repeat, std::vector<hvr::R
   }
 }
 
+/// --fit-costs: fits the costs to all the observations and to each camera's, prints them with
+/// the range of the cameras' fits, and writes them as JSON.
+int WriteFittedCosts(const std::string& path, const std::vector<hvr::RankFigures>& all,
+  const std::vector<std::vector<hvr::RankFigures>>& byCamera,
+  const std::vector<std::string>& cameras)
+{
+  const hvr::CostFit fit = hvr::FitThresholdCosts(all);
+  std::vector<hvr::CostFit> each;
+  for (const auto& observations : byCamera)
+    each.push_back(hvr::FitThresholdCosts(observations));
+  using K = hvr::ThresholdCosts;
+  const std::pair<const char*, double K::*> costs[] = {
+    { "PerEstimatedSample", &K::PerEstimatedSample }, { "PerSmallCell", &K::PerSmallCell },
+    { "PerPartialComposite", &K::PerPartialComposite }, { "PerCellRecord", &K::PerCellRecord },
+    { "PerReceivedCell", &K::PerReceivedCell },
+    { "PerCompositedPartial", &K::PerCompositedPartial }, { "PerTilePixel", &K::PerTilePixel },
+    { "PerGatheredPixel", &K::PerGatheredPixel } };
+  std::string json = "{\n  \"observations\": " + std::to_string(all.size()) +
+    ", \"cameras\": [";
+  for (std::size_t c = 0; c < cameras.size(); ++c)
+    json += (c ? ", " : "") + Quoted(cameras[c]);
+  json += "],\n  \"partials_per_footprint_pixel\": " + Json(fit.PartialsPerFootprintPixel) +
+    ",\n  \"costs\": {";
+  std::printf("\nthe threshold model's costs, fitted to %zu ranks' CPU times (one thread a rank)\n"
+              "%-22s %12s %12s %12s  (ns; the range: each camera's own fit)\n",
+    all.size(), "cost", "fitted", "lowest", "highest");
+  bool first = true;
+  for (const auto& [name, member] : costs)
+  {
+    double low = HUGE_VAL, high = -HUGE_VAL;
+    for (const hvr::CostFit& e : each)
+    {
+      low = std::min(low, e.Costs.*member);
+      high = std::max(high, e.Costs.*member);
+    }
+    std::printf("%-22s %12.3f %12.3f %12.3f\n", name, 1e9 * (fit.Costs.*member), 1e9 * low,
+      1e9 * high);
+    json += std::string(first ? "" : ",") + "\n    " + Quoted(name) +
+      ": {\"seconds\": " + Json(fit.Costs.*member) + ", \"lowest\": " + Json(low) +
+      ", \"highest\": " + Json(high) + "}";
+    first = false;
+  }
+  json += "\n  },\n  \"groups\": [";
+  for (std::size_t g = 0; g < fit.Groups.size(); ++g)
+  {
+    const hvr::PhaseGroupFit& group = fit.Groups[g];
+    std::printf("%s (relative residual %.3f):", group.Group.c_str(), group.RelativeResidual);
+    json += std::string(g ? "," : "") + "\n    {\"group\": " + Quoted(group.Group) +
+      ", \"relative_residual\": " + Json(group.RelativeResidual) + ", \"coefficients\": {";
+    for (std::size_t i = 0; i < group.Counts.size(); ++i)
+    {
+      std::printf(" %s %.3g ns", group.Counts[i].c_str(), 1e9 * group.Coefficients[i]);
+      json += std::string(i ? ", " : "") + Quoted(group.Counts[i]) + ": " +
+        Json(group.Coefficients[i]);
+    }
+    std::printf("\n");
+    json += "}}";
+  }
+  json += "\n  ]\n}\n";
+  std::ofstream out(path + ".part");
+  out << json;
+  out.close();
+  if (!out || std::rename((path + ".part").c_str(), path.c_str()) != 0)
+  {
+    std::fprintf(stderr, "hvr-scale: error: cannot write '%s'\n", path.c_str());
+    return 1;
+  }
+  std::printf("wrote %s\n", path.c_str());
+  return 0;
+}
+
 } // namespace
 
 int main(int argc, char* argv[])
@@ -204,6 +280,8 @@ int main(int argc, char* argv[])
         for (const std::string& c : scale.Cameras)
           hvr::ParseCameraPreset(c);
       }
+      else if (a == "--fit-costs")
+        scale.FitCosts = value();
       else if (a == "--repeats")
         scale.Repeats = hvr::commandline::Integer(value(), a, 1);
       else if (a == "--ranks-per-node")
@@ -251,6 +329,9 @@ int main(int argc, char* argv[])
   onError->SetClientData(&catcher);
   filter->AddObserver(vtkCommand::ErrorEvent, onError);
   std::string rows;
+  // Every rank of every render, for --fit-costs: all of them, and each camera's.
+  std::vector<F> observed;
+  std::vector<std::vector<F>> observedByCamera;
   try
   {
     hvr::Configure(filter, options);
@@ -261,11 +342,13 @@ int main(int argc, char* argv[])
     std::printf("%-5s %-9s %7s %-7s %9s %9s %9s %9s %9s %9s %9s %10s %9s %9s %8s\n", "tiles",
       "camera", "ranks", "mode", "total", "assess", "object", "partials", "exchange", "image",
       "composite", "gather", "imbalance", "MB sent", "peak MB");
+    observedByCamera.resize(scale.Cameras.size());
     for (const std::string& tiles : scale.Tiles)
-    for (const std::string& camera : scale.Cameras)
+    for (std::size_t cameraIndex = 0; cameraIndex < scale.Cameras.size(); ++cameraIndex)
       for (int ranks : scale.Ranks)
         for (const std::string& mode : scale.Modes)
       {
+        const std::string& camera = scale.Cameras[cameraIndex];
         filter->SetTileSizing(int(hvr::ParseTileSizing(tiles.c_str())));
         if (camera.find(',') == std::string::npos)
           filter->SetCameraMode(
@@ -283,6 +366,12 @@ int main(int argc, char* argv[])
         }
         const double wall =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        if (!scale.FitCosts.empty())
+        {
+          observed.insert(observed.end(), figures.begin(), figures.end());
+          observedByCamera[cameraIndex].insert(
+            observedByCamera[cameraIndex].end(), figures.begin(), figures.end());
+        }
         // The gather moves each rank's tile, 4 floats a pixel.
         std::vector<double> tileBytes(ranks);
         for (int r = 0; r < ranks; ++r)
@@ -411,5 +500,7 @@ int main(int argc, char* argv[])
     return 1;
   }
   std::printf("wrote %s\n", options.Timings.c_str());
+  if (!scale.FitCosts.empty())
+    return WriteFittedCosts(scale.FitCosts, observed, observedByCamera, scale.Cameras);
   return 0;
 }

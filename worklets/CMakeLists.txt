@@ -16,6 +16,7 @@ add_library(hvrWorklets STATIC
   hvr/SampleLattice.cxx
   hvr/Shading.cxx
   hvr/ThresholdModel.cxx
+  hvr/CostFit.cxx
   hvr/TileWork.cxx
   hvr/TetMesh.cxx
   hvr/TransferFunction.cxx

@@ -14,7 +14,8 @@ const char* const RankFigures::Names[RankFigures::Count] = { "AssessSeconds",
   "SmallCells", "LargeCells", "CulledCells", "ReceivedCells", "LargeCellsSent", "Samples",
   "PartialCompositesProduced", "PartialCompositesSent", "PartialCompositesReceived", "BytesSent",
   "BytesReceived", "MessagesSent", "MessagesReceived", "EstimatedBytesSent",
-  "EstimatedBytesReceived", "SmallCellThreshold", "TilePixels" };
+  "EstimatedBytesReceived", "SmallCellThreshold", "TilePixels", "EstimatedSamples",
+  "SmallCellPixels" };
 
 std::string RankFigures::PhaseName(int phase)
 {

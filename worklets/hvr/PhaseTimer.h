@@ -56,6 +56,11 @@ struct RankFigures
     EstimatedBytesReceived,
     SmallCellThreshold, ///< the threshold the frame used (the same on every rank)
     TilePixels,         ///< the pixels of the rank's image tile
+    /// the assessment's estimated samples of the cells the rank samples: its small cells', and
+    /// its tile's share of the large cells it receives (each cell's estimate times the fraction
+    /// of its footprint inside the tile); what the threshold model prices (CostFit.h)
+    EstimatedSamples,
+    SmallCellPixels, ///< the pixels of the rank's small cells' footprints, summed
     Count
   };
   static constexpr int PhaseCount = TotalSeconds + 1; ///< the metrics that are times

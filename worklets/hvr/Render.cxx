@@ -53,10 +53,31 @@ namespace
 {
 using F = RankFigures;
 
+/// Adds to f's EstimatedSamples those of the cells in window (each cell's estimate times the
+/// fraction of its footprint inside), and to its SmallCellPixels their pixels there if small.
+void CountEstimatedWork(const CellAssessment& a, const std::vector<std::uint32_t>& cells,
+  const PixelWindow& window, bool small, RankFigures& f)
+{
+  double samples = 0, pixels = 0;
+  for (std::uint32_t c : cells)
+  {
+    const CellFootprint& p = a.Footprints[c];
+    const double all = double(p.X1 - p.X0 + 1) * double(p.Y1 - p.Y0 + 1);
+    const double inside =
+      double(std::max(0, std::min(p.X1 + 1, window.X1) - std::max(p.X0, window.X0))) *
+      double(std::max(0, std::min(p.Y1 + 1, window.Y1) - std::max(p.Y0, window.Y0)));
+    samples += double(a.Estimates[c]) * inside / all;
+    pixels += inside;
+  }
+  f.Values[F::EstimatedSamples] += samples;
+  if (small)
+    f.Values[F::SmallCellPixels] += pixels;
+}
+
 /// Phase 1 for one rank, once the threshold is known: its small and its large cells.
 /// chosen: the threshold was chosen after the assessment, which classified at infinity.
-void ListCells(const device::Invoker& invoker, double threshold, bool chosen, RankWork& work,
-  RankFigures& f)
+void ListCells(const device::Invoker& invoker, double threshold, bool chosen,
+  const PixelWindow& image, RankWork& work, RankFigures& f)
 {
   if (chosen)
     work.Assessment.Classify(invoker, threshold);
@@ -66,6 +87,7 @@ void ListCells(const device::Invoker& invoker, double threshold, bool chosen, Ra
   f.Values[F::LargeCells] = double(work.Assessment.LargeCells);
   f.Values[F::CulledCells] = double(work.Assessment.CulledCells);
   f.Values[F::SmallCellThreshold] = threshold;
+  CountEstimatedWork(work.Assessment, work.Small, image, true, f);
 }
 
 /// The assessment's nearest depths, for early ray termination; null when it has none.
@@ -80,12 +102,14 @@ const float* NearestDepths(const CellAssessment& assessment)
 /// rank's mesh, whose large cells a single rank kept rather than received (RankWork).
 void SampleReceivedCells(const device::Invoker& invoker, const SampleLattice& lattice,
   const SampleLattice& keys, const TransferFunctionTable& table, const PixelWindow& tile,
-  IntegrationMode integration, const Effects& effects, const TetMesh& own, RankWork& work)
+  IntegrationMode integration, const Effects& effects, const TetMesh& own, RankWork& work,
+  RankFigures& f)
 {
   if (work.KeptLargeCells)
   {
     // The very cells the exchange would have copied, in the same order, with the footprints
     // their copies would get: the same samples (and image).
+    CountEstimatedWork(work.Assessment, work.Large, tile, false, f);
     const std::vector<PartialComposite> partials =
       SampleCellsInWindow(invoker, own, work.Large, work.Assessment.Footprints.data(), keys,
         table, tile, work.ImageOrder, nullptr, integration, effects,
@@ -98,10 +122,11 @@ void SampleReceivedCells(const device::Invoker& invoker, const SampleLattice& la
   const TetMesh received = work.ReceivedCells.View();
   const CellAssessment assessment = AssessAllCells(invoker, received, lattice, table, 1.0,
     integration == IntegrationMode::Exact, effects.EarlyRayTermination);
+  const std::vector<std::uint32_t> large = assessment.Select(invoker, CellClass::Large);
+  CountEstimatedWork(assessment, large, tile, false, f);
   const std::vector<PartialComposite> partials =
-    SampleCellsInWindow(invoker, received, assessment.Select(invoker, CellClass::Large),
-      assessment.Footprints.data(), keys, table, tile, work.ImageOrder, nullptr, integration,
-      effects, NearestDepths(assessment));
+    SampleCellsInWindow(invoker, received, large, assessment.Footprints.data(), keys, table,
+      tile, work.ImageOrder, nullptr, integration, effects, NearestDepths(assessment));
   work.Partials.insert(work.Partials.end(), partials.begin(), partials.end());
   work.ReceivedCells = TetMeshData();
 }
@@ -265,7 +290,7 @@ Image Render(Ranks& ranks, const device::Invoker& invoker, const std::vector<Tet
   TileWork tileWork(lattice.Width, lattice.Height, ranks.Size());
   const bool byWork = sizing == TileSizing::ByWork;
   timer.ForEachRank(F::AssessSeconds, 0.05, [&](int i) {
-    ListCells(invoker, threshold, choose, work[i], local[i]);
+    ListCells(invoker, threshold, choose, image, work[i], local[i]);
     if (byWork)
       tileWork.AddRows(ranks.Rank(i), work[i].Assessment);
   });
@@ -302,7 +327,7 @@ Image Render(Ranks& ranks, const device::Invoker& invoker, const std::vector<Tet
   ExchangePartialsAndLargeCells(invoker, ranks, timer, tiling, keys, meshes, work);
   timer.ForEachRank(F::ImageOrderSamplingSeconds, 0.9, [&](int i) {
     SampleReceivedCells(invoker, lattice, keys, table, tiling.Tile(ranks.Rank(i)), integration,
-      effects, meshes[i], work[i]);
+      effects, meshes[i], work[i], local[i]);
   });
   std::vector<std::vector<float>> tiles(work.size());
   timer.ForEachRank(F::CompositingSeconds, 0.95, [&](int i) {

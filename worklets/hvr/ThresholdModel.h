@@ -31,18 +31,31 @@
 namespace hvr
 {
 
-/// The cost coefficients, in seconds; measured on the kernels (docs/performance.md).
+/// The cost coefficients, in seconds of one core (a rank runs one thread). Fitted to the kernels
+/// (CostFit.h) by `hvr-scale --mri-stride 6 --size 512x512 --cameras
+/// zoom-out,mid-zoom,zoom-in,inside --early-termination off --ranks 16,64,256 --repeats 2
+/// --fit-costs costs.json`: 4032 ranks' CPU times, rounded to two digits; in brackets the range
+/// of each camera's own fit (docs/design.md).
 struct ThresholdCosts
 {
-  double PerEstimatedSample = 1.0e-9; ///< sampling and compositing, a sample of the estimate
-  double PerSmallCell = 60e-9;        ///< assessing and binning a small cell
-  double PerPartialComposite = 20e-9; ///< building, packing, sorting and compositing one
-  double PerCellRecord = 50e-9;       ///< packing a large cell for one tile
-  double PerReceivedCell = 400e-9;    ///< unpacking, assessing and binning it at the tile owner
-  /// The part of PerPartialComposite spent at the pixel's owner: sorting and compositing it.
-  double PerCompositedPartial = 10e-9;
-  double PerTilePixel = 5e-9;     ///< compositing a pixel of the own tile, with nothing on it
-  double PerGatheredPixel = 1.6e-9; ///< passing a pixel (16 bytes) on in the gather, at 10 GB/s
+  /// sampling and compositing a sample of the estimate (1.7 to 3.6 ns)
+  double PerEstimatedSample = 1.8e-9;
+  /// assessing, binning and sampling a small cell, beyond its samples (25 to 1760 ns)
+  double PerSmallCell = 540e-9;
+  /// building, packing, sorting and compositing the partial composites of one pixel of a small
+  /// cell's footprint; 0.06 of those pixels give one (1.7 to 5.7 ns)
+  double PerPartialComposite = 4.6e-9;
+  /// packing a large cell for one tile (36 to 98 ns)
+  double PerCellRecord = 69e-9;
+  /// unpacking, assessing and binning a large cell at the tile owner (99 to 1710 ns)
+  double PerReceivedCell = 860e-9;
+  /// the part of PerPartialComposite spent at the pixel's owner: sorting and compositing it
+  /// (1.1 to 1.8 ns)
+  double PerCompositedPartial = 1.4e-9;
+  /// compositing a pixel of the own tile, with nothing on it (24 to 69 ns)
+  double PerTilePixel = 34e-9;
+  /// passing a pixel (16 bytes) on in the gather, at 10 GB/s: a transfer, not fitted
+  double PerGatheredPixel = 1.6e-9;
 };
 
 /// The number of candidate thresholds: 4^0 to 4^15.
