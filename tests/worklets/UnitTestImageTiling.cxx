@@ -313,3 +313,39 @@ TEST(TileWork, WorkSizedAndEqualTilesGiveTheSameImage)
       EXPECT_EQ(pixels, double(lattice.Width) * lattice.Height);
     }
 }
+
+TEST(TileWork, EarlyRayTerminationCutsEqualTiles)
+{
+  // The estimate counts the samples behind the opaque front, so under early ray termination the
+  // tiles are the equal ones (Render.cxx): each rank's tile has the equal tiling's pixels.
+  const TetMeshData mesh = test::MakeCubeGrid(8, -1.0, 1.0,
+    [](double x, double y, double z) { return x + 0.5 * y * z; }, 0.25);
+  Camera camera;
+  camera.Position = { 0.4, -3.5, 0.2 };
+  camera.FocalPoint = { 0.4, 0, 0.2 }; // off centre: work-sized tiles would differ
+  camera.ViewUp = { 0, 0, 1 };
+  const double bounds[6] = { -1, 1, -1, 1, -1, 1 };
+  const SampleLattice lattice = SampleLattice::Make(camera, 53, 41, 100, bounds);
+  const TransferFunctionTable table(
+    TransferFunction::MakePreset(OpacityPreset::Dense, -1.5, 1.5), -1.5f, 1.5f, 0.02);
+  const int ranks = 4;
+  const ImageTiling equal(lattice.Width, lattice.Height, ranks);
+  for (bool termination : { false, true })
+  {
+    SCOPED_TRACE(termination ? "early ray termination" : "no termination");
+    Effects effects;
+    effects.EarlyRayTermination = termination;
+    double samples = 0;
+    std::vector<RankFigures> figures;
+    test::RenderOnRanks(mesh, lattice, table, 0.0, IntegrationMode::Sampled, &samples,
+      device::DeviceAdapter::Tbb, ranks, effects, TileSizing::ByWork, &figures);
+    bool allEqual = true;
+    for (int r = 0; r < ranks; ++r)
+    {
+      const PixelWindow t = equal.Tile(r);
+      allEqual = allEqual &&
+        figures[r].Values[RankFigures::TilePixels] == double(t.Width()) * t.Height();
+    }
+    EXPECT_EQ(allEqual, termination);
+  }
+}

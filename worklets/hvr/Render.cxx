@@ -263,6 +263,10 @@ Image Render(Ranks& ranks, const device::Invoker& invoker, const std::vector<Tet
   // The exact mode keys its partial composites on a finer lattice (IntegrateCells.h) and
   // assesses cells on the requested one, so the hybrid threshold keeps its meaning.
   const bool exact = integration == IntegrationMode::Exact;
+  // Under early ray termination the estimate counts the samples behind the opaque front too,
+  // and tiles sized by it lose to equal ones (docs/design.md, "Image tiles"): the tiles are equal.
+  if (effects.EarlyRayTermination)
+    sizing = TileSizing::Equal;
   const SampleLattice keys = exact ? ExactKeyLattice(lattice) : lattice;
   const ImageTiling equal(lattice.Width, lattice.Height, ranks.Size());
   const PixelWindow image{ 0, 0, lattice.Width, lattice.Height };
