@@ -314,38 +314,58 @@ TEST(TileWork, WorkSizedAndEqualTilesGiveTheSameImage)
     }
 }
 
-TEST(TileWork, EarlyRayTerminationCutsEqualTiles)
+// The coverage grid, by hand: on a 64 x 64 image, 32 x 32 blocks of 2 x 2 pixels. A cell over the
+// left half covers 512 blocks; one more on pixel (40, 40), on another rank, covers block (20, 20);
+// a culled cell covers none.
+TEST(TileWork, CoveredFractionCountsTheBlocksUnderVisibleCells)
 {
-  // The estimate counts the samples behind the opaque front, so under early ray termination the
-  // tiles are the equal ones (Render.cxx): each rank's tile has the equal tiling's pixels.
+  const int width = 64, height = 64, ranks = 2;
+  std::vector<CellAssessment> cells(ranks);
+  AddCell(cells[0], CellClass::Large, 2000.f, { 0, 31, 0, 63 });
+  AddCell(cells[1], CellClass::Small, 10.f, { 40, 40, 40, 40 });
+  AddCell(cells[1], CellClass::Culled, 0.f, { 33, 63, 0, 63 });
+  VirtualRanks virtualRanks(ranks);
+  TileWork work(width, height, ranks);
+  for (int r = 0; r < ranks; ++r)
+    work.AddRows(r, cells[r]);
+  work.CutBands(virtualRanks);
+  EXPECT_EQ(work.CoveredFraction(), 513.0 / 1024.0);
+}
+
+TEST(TileWork, EarlyRayTerminationCutsEqualTilesWhereTheCellsFillTheView)
+{
+  // Under early ray termination the estimate counts the samples behind the opaque front, so
+  // where the visible cells fill the view the tiles are the equal ones (Render.cxx); a view the
+  // cells fill only in part keeps its tiles by work, as does a render without termination.
   const TetMeshData mesh = test::MakeCubeGrid(8, -1.0, 1.0,
     [](double x, double y, double z) { return x + 0.5 * y * z; }, 0.25);
-  Camera camera;
-  camera.Position = { 0.4, -3.5, 0.2 };
-  camera.FocalPoint = { 0.4, 0, 0.2 }; // off centre: work-sized tiles would differ
-  camera.ViewUp = { 0, 0, 1 };
   const double bounds[6] = { -1, 1, -1, 1, -1, 1 };
-  const SampleLattice lattice = SampleLattice::Make(camera, 53, 41, 100, bounds);
   const TransferFunctionTable table(
     TransferFunction::MakePreset(OpacityPreset::Dense, -1.5, 1.5), -1.5f, 1.5f, 0.02);
   const int ranks = 4;
-  const ImageTiling equal(lattice.Width, lattice.Height, ranks);
-  for (bool termination : { false, true })
-  {
-    SCOPED_TRACE(termination ? "early ray termination" : "no termination");
-    Effects effects;
-    effects.EarlyRayTermination = termination;
-    double samples = 0;
-    std::vector<RankFigures> figures;
-    test::RenderOnRanks(mesh, lattice, table, 0.0, IntegrationMode::Sampled, &samples,
-      device::DeviceAdapter::Tbb, ranks, effects, TileSizing::ByWork, &figures);
-    bool allEqual = true;
-    for (int r = 0; r < ranks; ++r)
+  for (double distance : { 1.6, 4.0 })
+    for (bool termination : { false, true })
     {
-      const PixelWindow t = equal.Tile(r);
-      allEqual = allEqual &&
-        figures[r].Values[RankFigures::TilePixels] == double(t.Width()) * t.Height();
+      SCOPED_TRACE(std::to_string(distance) + (termination ? ", termination" : ""));
+      Camera camera;
+      camera.Position = { 0.3, -distance, 0.2 };
+      camera.FocalPoint = { 0.3, 0, 0.2 }; // off centre: tiles by work differ from equal ones
+      camera.ViewUp = { 0, 0, 1 };
+      const SampleLattice lattice = SampleLattice::Make(camera, 53, 41, 100, bounds);
+      const ImageTiling equal(lattice.Width, lattice.Height, ranks);
+      Effects effects;
+      effects.EarlyRayTermination = termination;
+      double samples = 0;
+      std::vector<RankFigures> figures;
+      test::RenderOnRanks(mesh, lattice, table, 0.0, IntegrationMode::Sampled, &samples,
+        device::DeviceAdapter::Tbb, ranks, effects, TileSizing::ByWork, &figures);
+      bool allEqual = true;
+      for (int r = 0; r < ranks; ++r)
+      {
+        const PixelWindow t = equal.Tile(r);
+        allEqual = allEqual &&
+          figures[r].Values[RankFigures::TilePixels] == double(t.Width()) * t.Height();
+      }
+      EXPECT_EQ(allEqual, termination && distance < 2);
     }
-    EXPECT_EQ(allEqual, termination);
-  }
 }

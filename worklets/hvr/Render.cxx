@@ -263,10 +263,6 @@ Image Render(Ranks& ranks, const device::Invoker& invoker, const std::vector<Tet
   // The exact mode keys its partial composites on a finer lattice (IntegrateCells.h) and
   // assesses cells on the requested one, so the hybrid threshold keeps its meaning.
   const bool exact = integration == IntegrationMode::Exact;
-  // Under early ray termination the estimate counts the samples behind the opaque front too,
-  // and tiles sized by it lose to equal ones (docs/design.md, "Image tiles"): the tiles are equal.
-  if (effects.EarlyRayTermination)
-    sizing = TileSizing::Equal;
   const SampleLattice keys = exact ? ExactKeyLattice(lattice) : lattice;
   const ImageTiling equal(lattice.Width, lattice.Height, ranks.Size());
   const PixelWindow image{ 0, 0, lattice.Width, lattice.Height };
@@ -302,9 +298,13 @@ Image Render(Ranks& ranks, const device::Invoker& invoker, const std::vector<Tet
   if (byWork)
   {
     timer.Together(F::AssessSeconds, 0.05, [&] { tileWork.CutBands(ranks); }, false);
-    timer.ForEachRank(
-      F::AssessSeconds, 0.05, [&](int i) { tileWork.AddColumns(work[i].Assessment); });
-    timer.Together(F::AssessSeconds, 0.05, [&] { tiling = tileWork.CutTiles(ranks); }, false);
+    // Under early ray termination, where the cells fill the view, equal tiles (TileWork.h).
+    if (!effects.EarlyRayTermination || tileWork.CoveredFraction() < TileWork::FillsTheView)
+    {
+      timer.ForEachRank(
+        F::AssessSeconds, 0.05, [&](int i) { tileWork.AddColumns(work[i].Assessment); });
+      timer.Together(F::AssessSeconds, 0.05, [&] { tiling = tileWork.CutTiles(ranks); }, false);
+    }
   }
   // What the exchange will move, bounded from every rank's cells, and checked against the
   // memory budget by the ranks that send it and by the one that receives it.

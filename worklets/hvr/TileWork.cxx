@@ -33,6 +33,7 @@ TileWork::TileWork(int width, int height, int ranks, const ThresholdCosts& costs
   , Costs(costs)
   , RowSteps(std::size_t(std::max(0, height)) + 1, 0)
   , OwnUnits(std::size_t(ranks), 0)
+  , Coverage(std::size_t(CoverageGrid) * CoverageGrid, 0)
   , BandTiles(ImageTiling::BandTilesForWork(width, height, ranks))
   , TileRanks(ImageTiling::SpreadRanks(ranks))
 {
@@ -82,8 +83,12 @@ void TileWork::ForEachVisibleCell(const CellAssessment& a, Each&& each) const
 void TileWork::AddRows(int rank, const CellAssessment& a)
 {
   std::int64_t own = 0;
+  const int g = CoverageGrid;
   this->ForEachVisibleCell(a, [&](const CellFootprint& f, double perPixel, double cellOwn) {
     own += Units(cellOwn);
+    for (int by = f.Y0 * g / this->Height; by <= f.Y1 * g / this->Height; ++by)
+      for (int bx = f.X0 * g / this->Width; bx <= f.X1 * g / this->Width; ++bx)
+        ++this->Coverage[std::size_t(by) * g + std::size_t(bx)];
     const std::int64_t row = Units(perPixel * double(f.X1 - f.X0 + 1));
     this->RowSteps[f.Y0] += row;
     this->RowSteps[f.Y1 + 1] -= row;
@@ -119,7 +124,12 @@ void TileWork::CutBands(Ranks& ranks)
 {
   std::vector<std::int64_t> units(this->RowSteps);
   units.insert(units.end(), this->OwnUnits.begin(), this->OwnUnits.end());
+  units.insert(units.end(), this->Coverage.begin(), this->Coverage.end());
   SumUnits(ranks, units);
+  const std::size_t coverage = units.size() - this->Coverage.size();
+  this->Covered = double(std::count_if(units.begin() + std::ptrdiff_t(coverage), units.end(),
+                    [](std::int64_t n) { return n > 0; })) /
+    double(this->Coverage.size());
   const std::size_t height = std::size_t(std::max(0, this->Height));
   const double q = QuantumSeconds;
   const double pixel = this->PixelCost() * double(this->Width);

@@ -19,6 +19,12 @@
 // (ImageTiling::CutByWork). The tiles go to the ranks in the order of ImageTiling::SpreadRanks,
 // so that the gather's tree carries its share of the pixels in each branch.
 //
+// Under early ray termination the estimate counts the samples behind the opaque front too. Where
+// the visible cells fill the view, every ray stops at about the same depth and the estimate's
+// differences between pixels are mostly occluded samples: there equal tiles win, and
+// FillsTheView says so (the caller cuts equal tiles). Where the picture covers the image
+// unevenly, tiles by work still win by far (docs/design.md, "Image tiles").
+//
 // Every rank must get the same tiling. The work is summed over the ranks in fixed-point units
 // (QuantumSeconds), as whole numbers a double holds exactly, so the sums are the same in any
 // order: for MPI ranks, one rank or N virtual ranks alike, and the cut is deterministic.
@@ -56,6 +62,13 @@ public:
   const std::vector<double>& OwnWork() const { return this->Own; }
   const std::vector<double>& TileTargets() const { return this->Targets; }
 
+  /// The blocks of the coverage grid (CoverageGrid x CoverageGrid over the image) that some
+  /// visible cell's footprint overlaps, as a fraction of them all; after step 2.
+  double CoveredFraction() const { return this->Covered; }
+  static constexpr int CoverageGrid = 32;
+  /// Whether the visible cells fill the view: CoveredFraction at least this.
+  static constexpr double FillsTheView = 0.95;
+
   /// The targets of step 2 for the given own work of every rank and the pixels' work in all:
   /// max(0, level - own[r]), the level where they add up to pixelWork.
   static std::vector<double> LevelTargets(const std::vector<double>& own, double pixelWork);
@@ -74,6 +87,8 @@ private:
   std::vector<std::int64_t> RowSteps;    ///< Height + 1: the rows' work, as steps
   std::vector<std::int64_t> OwnUnits;    ///< Size: each rank's own work
   std::vector<std::int64_t> ColumnSteps; ///< bands x (Width + 1): each band's columns, as steps
+  std::vector<std::int64_t> Coverage;    ///< the coverage grid: visible cells on each block
+  double Covered = 0;
   std::vector<double> Own, Targets, RowWork;
   std::vector<int> BandTiles, RowEdges, TileRanks;
 };
