@@ -43,7 +43,7 @@ struct ThresholdCosts
   /// assessing, binning and sampling a small cell, beyond its samples (25 to 1760 ns)
   double PerSmallCell = 540e-9;
   /// building, packing, sorting and compositing the partial composites of one pixel of a small
-  /// cell's footprint; 0.06 of those pixels give one (1.7 to 5.7 ns)
+  /// cell's footprint; 0.048 of those pixels give one (1.7 to 5.7 ns)
   double PerPartialComposite = 4.6e-9;
   /// packing a large cell for one tile (36 to 98 ns)
   double PerCellRecord = 69e-9;
