@@ -18,6 +18,7 @@
 #include "TransferFunction.h"
 
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 namespace hvr
@@ -83,18 +84,16 @@ struct BuildPartialComposites
       if (k > last)
         break;
       const int start = k;
-      int end = k;
-      while (end + 1 <= last && !std::isnan(column[end + 1]))
-        ++end;
+      const int end = RunEnd(column, k, last);
       k = end + 1;
-      // Red, green and blue in lanes 0 to 2 (lane 3 is carried along and not used).
-      TransferFunctionTable::Float4 color = { 0.f, 0.f, 0.f, 0.f };
       // Equation (1) through the transmittance T = 1 - A: each sample multiplies it by
       // 1 - a_in = 2^(log2(1 - a) Step |D| / UnitDistance), so after sample k it is 2^S_k with
       // S_k the running sum of the exponents, and the sample's weight (1 - A) a_in is
-      // T_{k-1} - T_k. The only chain from sample to sample is then the sum, one addition,
-      // and the lookups and the powers of two run as vector loops over a chunk of the run.
-      // The running sum is kept in double, so its rounding does not grow with the run's length.
+      // T_{k-1} - T_k. No step then waits on the one before but the sum, and the lookups, the
+      // sums, the powers of two and the weights run as vector loops over a chunk of the run.
+      // The running sum is kept in double, so its rounding does not grow with the run's length;
+      // it is summed four samples at a time (PrefixSums), and the colour in four partial sums
+      // (sample j into sum j mod 4), so that neither waits on one addition a sample.
       double exponent = 0.0;
       float transmittance = 1.f;
       if (Upto == Step::Runs)
@@ -102,12 +101,14 @@ struct BuildPartialComposites
         out.push_back({ 0.f, 0.f, 0.f, 0.f, l.GlobalIndex(pixel, start), l.GlobalIndex(pixel, k - 1) });
         continue;
       }
+      // Red, green and blue in lanes 0 to 2 (lane 3 is carried along and not used).
+      TransferFunctionTable::Float4 sums[4] = {};
       for (int chunk = start; chunk <= end && exponent >= -40.0; chunk += Chunk)
       {
         // Below 2^-40 the rest of the run adds nothing in float precision.
         const int n = end - chunk + 1 < Chunk ? end - chunk + 1 : Chunk;
         TransferFunctionTable::Float4 entry[Chunk];
-        float power[Chunk];
+        float power[Chunk + 1];
         this->Table.LookupRun(column + chunk, n, entry);
         if (Shade)
         {
@@ -124,28 +125,103 @@ struct BuildPartialComposites
         }
         if (Upto == Step::Lookup)
         {
-          for (int j = 0; j < n; ++j)
-            color += entry[j];
+          SumInFour(entry, nullptr, n, sums);
           continue;
         }
+        // power[0] is the transmittance before the chunk, power[j + 1] the one after sample j.
+        double terms[Chunk];
         for (int j = 0; j < n; ++j)
-        {
-          exponent += double(entry[j][3] * distanceRatio);
-          power[j] = float(exponent);
-        }
-        for (int j = 0; j < n; ++j)
+          terms[j] = double(entry[j][3] * distanceRatio);
+        exponent = PrefixSums(terms, n, exponent, power + 1);
+        for (int j = 1; j <= n; ++j)
           power[j] = FastExp2(power[j]);
+        power[0] = transmittance;
+        float weight[Chunk];
         for (int j = 0; j < n; ++j)
-        {
-          const float weight = transmittance - power[j];
-          color += weight * entry[j];
-          transmittance = power[j];
-        }
+          weight[j] = power[j] - power[j + 1];
+        SumInFour(entry, weight, n, sums);
+        transmittance = power[n];
       }
+      const TransferFunctionTable::Float4 color = (sums[0] + sums[1]) + (sums[2] + sums[3]);
       const float a = Upto == Step::Lookup ? 1.f + color[3] : 1.f - transmittance;
       if (a > 0.f)
         out.push_back({ color[0], color[1], color[2], a, l.GlobalIndex(pixel, start), l.GlobalIndex(pixel, k - 1) });
     }
+  }
+
+  /// The last index of the run of values (not NaN) that starts at start, up to last: eight
+  /// values at a time while none is NaN, then one at a time. The eight are multiplied by zero
+  /// and summed, in one vector: the sum is NaN when one of them is NaN (or infinite, which only
+  /// sends the scan on one value at a time), and 0 otherwise.
+  static int RunEnd(const float* column, int start, int last)
+  {
+    using Float8 = float __attribute__((vector_size(32)));
+    int end = start;
+    while (end + 8 <= last)
+    {
+      Float8 v;
+      std::memcpy(&v, column + end + 1, sizeof v);
+      v *= 0.f;
+      const float sum = ((v[0] + v[1]) + (v[2] + v[3])) + ((v[4] + v[5]) + (v[6] + v[7]));
+      if (sum != sum)
+        break;
+      end += 8;
+    }
+    while (end + 1 <= last && !std::isnan(column[end + 1]))
+      ++end;
+    return end;
+  }
+
+  /// sums[j mod 4] += weight[j] entry[j] for j < n (weight 1 when null).
+  static void SumInFour(const TransferFunctionTable::Float4* entry, const float* weight, int n,
+    TransferFunctionTable::Float4 sums[4])
+  {
+    TransferFunctionTable::Float4 s0 = sums[0], s1 = sums[1], s2 = sums[2], s3 = sums[3];
+    int j = 0;
+    for (; j + 4 <= n; j += 4)
+    {
+      s0 += (weight ? weight[j] : 1.f) * entry[j];
+      s1 += (weight ? weight[j + 1] : 1.f) * entry[j + 1];
+      s2 += (weight ? weight[j + 2] : 1.f) * entry[j + 2];
+      s3 += (weight ? weight[j + 3] : 1.f) * entry[j + 3];
+    }
+    if (j < n)
+      s0 += (weight ? weight[j] : 1.f) * entry[j];
+    if (j + 1 < n)
+      s1 += (weight ? weight[j + 1] : 1.f) * entry[j + 1];
+    if (j + 2 < n)
+      s2 += (weight ? weight[j + 2] : 1.f) * entry[j + 2];
+    sums[0] = s0;
+    sums[1] = s1;
+    sums[2] = s2;
+    sums[3] = s3;
+  }
+
+  /// sums[j] = float(offset + terms[0] + ... + terms[j]) for j < n, in double; returns the
+  /// last sum in double (offset for n = 0). Four terms at a time: their prefix sums within the
+  /// four lanes of a vector (two shifted additions), then the running offset added to all four,
+  /// so that one addition per four terms waits on the sum before.
+  static double PrefixSums(const double* terms, int n, double offset, float* sums)
+  {
+    using Double4 = double __attribute__((vector_size(32)));
+    int j = 0;
+    for (; j + 4 <= n; j += 4)
+    {
+      Double4 x;
+      std::memcpy(&x, terms + j, sizeof x);
+      x += Double4{ 0.0, x[0], x[1], x[2] };
+      x += Double4{ 0.0, 0.0, x[0], x[1] };
+      x += offset;
+      for (int i = 0; i < 4; ++i)
+        sums[j + i] = float(x[i]);
+      offset = x[3];
+    }
+    for (; j < n; ++j)
+    {
+      offset += terms[j];
+      sums[j] = float(offset);
+    }
+    return offset;
   }
 
   static constexpr int Chunk = 64;

@@ -180,6 +180,13 @@ TransferFunctionTable::TransferFunctionTable(
     this->Entries[4 * i + 3] = a > 0 ? float(std::log2(1.0 - a)) : 0.f;
     this->OpaquePrefix[i + 1] = this->OpaquePrefix[i] + (a > 0 ? 1 : 0);
   }
+  this->Pairs.resize(8 * (TableSize - 1));
+  for (int i = 0; i + 1 < TableSize; ++i)
+    for (int c = 0; c < 4; ++c)
+    {
+      this->Pairs[8 * i + c] = this->Entries[4 * i + c];
+      this->Pairs[8 * i + 4 + c] = this->Entries[4 * (i + 1) + c] - this->Entries[4 * i + c];
+    }
 }
 
 bool TransferFunctionTable::IsTransparent(float low, float high) const

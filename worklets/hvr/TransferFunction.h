@@ -159,23 +159,42 @@ private:
   /// scalar spans below about 3e-36, whose inverse overflows a float on its own (2^64 then).
   float InverseStepScale = 1.f;
 
+  /// Entry i and its difference to entry i + 1, side by side (8 floats an entry, for i up to
+  /// TableSize - 2): the lookup reads both with one 32-byte load, and e_i + w (e_{i+1} - e_i)
+  /// with the difference rounded once here is the very number it would compute in the loop.
+  std::vector<float> Pairs;
+
+  /// Values a LookupRun converts to positions at a time: the positions, entry indices and
+  /// weights of a block are one vector loop, then the reads one loop without arithmetic on
+  /// the index.
+  static constexpr int LookupBlock = 64;
+
   template <bool Scaled>
   void LookupRunScaled(const float* __restrict values, int n, Float4* __restrict out) const
   {
-    const float* __restrict entries = this->Entries.data();
+    const float* __restrict pairs = this->Pairs.data();
     const float minimum = this->Minimum, inverseStep = this->InverseStep;
     const float scale = this->InverseStepScale;
-    for (int j = 0; j < n; ++j)
+    for (int base = 0; base < n; base += LookupBlock)
     {
-      const float t = Scaled ? ClampedPosition(values[j], minimum, inverseStep, scale)
-                             : ClampedPosition(values[j], minimum, inverseStep);
-      int i = int(t);
-      i = i < TableSize - 2 ? i : TableSize - 2;
-      const float w = t - float(i);
-      Float4 e0, e1;
-      std::memcpy(&e0, entries + 4 * i, sizeof e0);
-      std::memcpy(&e1, entries + 4 * i + 4, sizeof e1);
-      out[j] = e0 + w * (e1 - e0);
+      const int m = n - base < LookupBlock ? n - base : LookupBlock;
+      std::int32_t index[LookupBlock];
+      float weight[LookupBlock];
+      for (int j = 0; j < m; ++j)
+      {
+        const float t = Scaled ? ClampedPosition(values[base + j], minimum, inverseStep, scale)
+                               : ClampedPosition(values[base + j], minimum, inverseStep);
+        const std::int32_t i = std::int32_t(t);
+        index[j] = i < TableSize - 2 ? i : TableSize - 2;
+        weight[j] = t - float(index[j]);
+      }
+      for (int j = 0; j < m; ++j)
+      {
+        Float4 e0, d;
+        std::memcpy(&e0, pairs + 8 * index[j], sizeof e0);
+        std::memcpy(&d, pairs + 8 * index[j] + 4, sizeof d);
+        out[base + j] = e0 + weight[j] * d;
+      }
     }
   }
 
