@@ -129,9 +129,9 @@ struct BuildPartialComposites
           continue;
         }
         // power[0] is the transmittance before the chunk, power[j + 1] the one after sample j.
-        double terms[Chunk];
+        float terms[Chunk];
         for (int j = 0; j < n; ++j)
-          terms[j] = double(entry[j][3] * distanceRatio);
+          terms[j] = entry[j][3] * distanceRatio;
         exponent = PrefixSums(terms, n, exponent, power + 1);
         for (int j = 1; j <= n; ++j)
           power[j] = FastExp2(power[j]);
@@ -197,28 +197,30 @@ struct BuildPartialComposites
     sums[3] = s3;
   }
 
-  /// sums[j] = float(offset + terms[0] + ... + terms[j]) for j < n, in double; returns the
-  /// last sum in double (offset for n = 0). Four terms at a time: their prefix sums within the
-  /// four lanes of a vector (two shifted additions), then the running offset added to all four,
-  /// so that one addition per four terms waits on the sum before.
-  static double PrefixSums(const double* terms, int n, double offset, float* sums)
+  /// sums[j] = float(offset + terms[0] + ... + terms[j]) for j < n, summed in double; returns
+  /// the last sum in double (offset for n = 0). Four terms at a time: their prefix sums within
+  /// the four lanes of a vector (two shifted additions), then the running offset added to all
+  /// four, so that one addition per four terms waits on the sum before.
+  static double PrefixSums(const float* terms, int n, double offset, float* sums)
   {
+    using Float4 = TransferFunctionTable::Float4;
     using Double4 = double __attribute__((vector_size(32)));
     int j = 0;
     for (; j + 4 <= n; j += 4)
     {
-      Double4 x;
-      std::memcpy(&x, terms + j, sizeof x);
+      Float4 t;
+      std::memcpy(&t, terms + j, sizeof t);
+      Double4 x = __builtin_convertvector(t, Double4);
       x += Double4{ 0.0, x[0], x[1], x[2] };
       x += Double4{ 0.0, 0.0, x[0], x[1] };
       x += offset;
-      for (int i = 0; i < 4; ++i)
-        sums[j + i] = float(x[i]);
+      const Float4 rounded = __builtin_convertvector(x, Float4);
+      std::memcpy(sums + j, &rounded, sizeof rounded);
       offset = x[3];
     }
     for (; j < n; ++j)
     {
-      offset += terms[j];
+      offset += double(terms[j]);
       sums[j] = float(offset);
     }
     return offset;
