@@ -121,9 +121,10 @@ public:
     logTransparency = entry[3];
   }
 
-  /// Lookup of n values at once, each into one Float4. The loop has no branch and no call: it
-  /// reads the two entries around a value as two vectors and interpolates all four lanes at
-  /// once, and it keeps the table reads out of the compositing loop.
+  /// Lookup of n values at once, each into one Float4. The loops have no branch and no call:
+  /// the positions of a block of values in one vector loop, then for each value the entry below
+  /// it and the difference to the next (Pairs), interpolated in all four lanes at once; it keeps
+  /// the table reads out of the compositing loop.
   void LookupRun(const float* __restrict values, int n, Float4* __restrict out) const
   {
     if (this->InverseStepScale == 1.f)
