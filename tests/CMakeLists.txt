@@ -1,7 +1,8 @@
 # SPDX-FileCopyrightText: HVR developers
 # SPDX-License-Identifier: BSD-3-Clause
 add_executable(UnitTestWorklets worklets/UnitTestRenderer.cxx worklets/UnitTestImageTiling.cxx
-  worklets/UnitTestExactIntegration.cxx worklets/UnitTestHardCases.cxx worklets/UnitTestEffects.cxx)
+  worklets/UnitTestExactIntegration.cxx worklets/UnitTestHardCases.cxx worklets/UnitTestEffects.cxx
+  worklets/UnitTestOcclusionCulling.cxx)
 target_link_libraries(UnitTestWorklets PRIVATE hvrWorklets GTest::gtest_main)
 gtest_discover_tests(UnitTestWorklets DISCOVERY_TIMEOUT 60 TEST_PREFIX "UnitTestWorklets.")
 

@@ -5,6 +5,7 @@ add_library(hvrWorklets STATIC
   hvr/device/Device.cxx
   hvr/AssessCells.cxx
   hvr/Composite.cxx
+  hvr/CullOccluded.cxx
   hvr/Decomposition.cxx
   hvr/ErrorEstimate.cxx
   hvr/Exchange.cxx
@@ -26,4 +27,5 @@ set_target_properties(hvrWorklets PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The kernels raise and test no floating-point exceptions; without this, GCC keeps the float
 # comparisons of the sampling and compositing loops as branches, and those loops do not
 # vectorise. It changes no value (no reassociation, no contraction).
-set_source_files_properties(hvr/SampleCells.cxx PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")
+set_source_files_properties(hvr/SampleCells.cxx hvr/CullOccluded.cxx
+  PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")

@@ -31,6 +31,9 @@ struct RankFigures
     ObjectOrderSamplingSeconds,
     PartialCompositeSeconds,
     EarlyRayTerminationSeconds, ///< ordering cells and following opacity (0 with it off)
+    /// culling the cells hidden behind an opaque front before they are classed (CullOccluded.h;
+    /// 0 with early ray termination off)
+    OcclusionCullingSeconds,
     ShadingSeconds, ///< each cell-pixel pair's Blinn-Phong factors (0 with shading off)
     ExchangeSeconds,
     ImageOrderSamplingSeconds,
@@ -40,6 +43,7 @@ struct RankFigures
     SmallCells,
     LargeCells,
     CulledCells,
+    OccludedCells, ///< of the culled cells, those hidden behind an opaque front (CullOccluded.h)
     ReceivedCells,
     LargeCellsSent,
     Samples,

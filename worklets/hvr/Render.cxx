@@ -4,6 +4,7 @@
 
 #include "AssessCells.h"
 #include "Composite.h"
+#include "CullOccluded.h"
 #include "Error.h"
 #include "Exchange.h"
 #include "Gather.h"
@@ -254,6 +255,13 @@ Image Render(Ranks& ranks, const device::Invoker& invoker, const std::vector<Tet
       AssessAllCells(invoker, meshes[i], lattice, table, choose ? HUGE_VAL : threshold, exact,
         effects.EarlyRayTermination);
   });
+  // Early ray termination in the sampled mode: each rank culls its cells hidden behind an opaque
+  // front of its own cells before they are classed, listed, binned and sampled (CullOccluded.h).
+  if (effects.EarlyRayTermination && effects.OcclusionCulling && !exact)
+    timer.ForEachRank(F::OcclusionCullingSeconds, 0.045, [&](int i) {
+      local[i].Values[F::OccludedCells] =
+        double(CullOccludedCells(invoker, meshes[i], lattice, table, work[i].Assessment));
+    });
   std::vector<const CellAssessment*> assessments;
   for (const RankWork& w : work)
     assessments.push_back(&w.Assessment);

@@ -152,10 +152,8 @@ std::uint32_t SortableKey(float v)
   return (bits & 0x80000000u) ? ~bits : (bits | 0x80000000u);
 }
 
-/// Early ray termination: the cells front to back by the depth of their nearest vertex (a stable
-/// sort, so ties keep their order). known: that depth of every cell, indexed by tetrahedron id,
-/// as the assessment found it (CellAssessment::NearestDepths); null: it is computed here, into
-/// nearest. Binned in this order, every tile's cells are front to back.
+} // namespace
+
 std::vector<std::uint32_t> FrontToBack(const device::Invoker& invoker, const TetMesh& mesh,
   const std::vector<std::uint32_t>& cells, const SampleLattice& lattice, const float* known,
   std::vector<float>& nearest)
@@ -172,6 +170,9 @@ std::vector<std::uint32_t> FrontToBack(const device::Invoker& invoker, const Tet
   invoker.SortByKey(keys, ordered);
   return ordered;
 }
+
+namespace
+{
 
 /// Early ray termination: the pixels of footprint f that a cell whose samples start at index
 /// front still reaches. All of f while front lies in front of nearestStop, the tile's smallest

@@ -465,6 +465,10 @@ struct Effects
   /// cells together are at least as opaque as one pass's own, so the light that is lost is at
   /// most TerminationTransmittance of the pixel's colour and opacity.
   bool EarlyRayTermination = false;
+  /// With early ray termination in the sampled mode: each rank first culls its cells hidden
+  /// behind an opaque front of its own cells (CullOccluded.h), within the same bound. Off by
+  /// default: on the built-in head the pass costs about what it saves (docs/accuracy.md).
+  bool OcclusionCulling = false;
   /// Gradient-based Blinn-Phong shading (Shading.h), in both integration modes. Off
   /// (Shading.Enabled false) by default.
   ShadingParameters Shading;
@@ -498,6 +502,14 @@ enum class IntegrationMode
 
 /// "sampled" or "exact"; throws hvr::Error on anything else.
 IntegrationMode ParseIntegrationMode(const std::string& name);
+
+/// Early ray termination: the cells front to back by the depth of their nearest vertex (a stable
+/// sort, so ties keep their order). known: that depth of every cell, indexed by tetrahedron id,
+/// as the assessment found it (CellAssessment::NearestDepths); null: it is computed here, into
+/// nearest. Binned in this order, every tile's cells are front to back.
+std::vector<std::uint32_t> FrontToBack(const device::Invoker& invoker, const TetMesh& mesh,
+  const std::vector<std::uint32_t>& cells, const SampleLattice& lattice, const float* known,
+  std::vector<float>& nearest);
 
 /// Samples the given cells of the mesh over the pixels of window and turns the samples into
 /// partial composites (SampleCells then BuildPartialComposites, one tile at a time).
