@@ -4,7 +4,10 @@
 
 // Small meshes built in the tests themselves, independent of the VTK conversion in filters/.
 
+#include "hvr/SampleLattice.h"
 #include "hvr/TetMesh.h"
+
+#include <cmath>
 
 #include <functional>
 #include <random>
@@ -62,6 +65,24 @@ inline TetMeshData MakeSlab()
   for (std::size_t i = 2; i < slab.Points.size(); i += 3)
     slab.Points[i] = (slab.Points[i] + 2.0) / 4.0; // z from [-2, 2] to [0, 1]
   return slab;
+}
+
+/// A jittered cube grid with a smooth field, for ObliqueLattice: rays cross many cells each.
+inline TetMeshData ObliqueGrid()
+{
+  return MakeCubeGrid(12, -1.0, 1.0,
+    [](double x, double y, double z) { return std::sin(3 * x) * std::cos(2 * y) + z * z; }, 0.2);
+}
+
+/// [-1, 1]^3 seen obliquely, 80 x 60 pixels, 300 samples per ray.
+inline SampleLattice ObliqueLattice()
+{
+  Camera camera;
+  camera.Position = { 1.5, -3.0, 1.2 };
+  camera.FocalPoint = { 0, 0, 0 };
+  camera.ViewUp = { 0, 0, 1 };
+  const double bounds[6] = { -1, 1, -1, 1, -1, 1 };
+  return SampleLattice::Make(camera, 80, 60, 300, bounds);
 }
 
 } // namespace test

@@ -21,21 +21,14 @@ namespace
 
 const double Infinity = std::numeric_limits<double>::infinity();
 
-/// A jittered cube grid with a smooth field, seen obliquely: rays cross many cells each.
 TetMeshData Mesh()
 {
-  return test::MakeCubeGrid(12, -1.0, 1.0,
-    [](double x, double y, double z) { return std::sin(3 * x) * std::cos(2 * y) + z * z; }, 0.2);
+  return test::ObliqueGrid();
 }
 
 SampleLattice Lattice()
 {
-  Camera camera;
-  camera.Position = { 1.5, -3.0, 1.2 };
-  camera.FocalPoint = { 0, 0, 0 };
-  camera.ViewUp = { 0, 0, 1 };
-  const double bounds[6] = { -1, 1, -1, 1, -1, 1 };
-  return SampleLattice::Make(camera, 80, 60, 300, bounds);
+  return test::ObliqueLattice();
 }
 
 Effects Terminating()

@@ -82,23 +82,6 @@ double Sum(const std::vector<RankFigures>& figures, RankFigures::Metric metric)
   return sum;
 }
 
-/// The jittered grid of UnitTestEffects, seen obliquely: rays cross many cells each.
-TetMeshData Grid()
-{
-  return test::MakeCubeGrid(12, -1.0, 1.0,
-    [](double x, double y, double z) { return std::sin(3 * x) * std::cos(2 * y) + z * z; }, 0.2);
-}
-
-SampleLattice Oblique()
-{
-  Camera camera;
-  camera.Position = { 1.5, -3.0, 1.2 };
-  camera.FocalPoint = { 0, 0, 0 };
-  camera.ViewUp = { 0, 0, 1 };
-  const double bounds[6] = { -1, 1, -1, 1, -1, 1 };
-  return SampleLattice::Make(camera, 80, 60, 300, bounds);
-}
-
 } // namespace
 
 // Behind a slab whose every ray keeps less than 1e-4 of its light (0.5 a sample over ~40
@@ -145,8 +128,8 @@ TEST(OcclusionCulling, CullsExactlyTheCellsBehindAnOpaqueSlab)
 // mode. Every cell is still counted once (small + large + culled).
 TEST(OcclusionCulling, StaysWithinTheTerminationBoundInEveryModeAndOnAnyRanks)
 {
-  const TetMeshData mesh = Grid();
-  const SampleLattice lattice = Oblique();
+  const TetMeshData mesh = test::ObliqueGrid();
+  const SampleLattice lattice = test::ObliqueLattice();
   const TransferFunctionTable table(
     TransferFunction::MakePreset(OpacityPreset::NearlyOpaque, -1.0, 2.0), -1.f, 2.f, 0.02);
   const IntegrationMode sampled = IntegrationMode::Sampled;
@@ -192,8 +175,8 @@ TEST(OcclusionCulling, StaysWithinTheTerminationBoundInEveryModeAndOnAnyRanks)
 // cells and give the same image.
 TEST(OcclusionCulling, TbbAndSerialGiveTheSameImage)
 {
-  const TetMeshData mesh = Grid();
-  const SampleLattice lattice = Oblique();
+  const TetMeshData mesh = test::ObliqueGrid();
+  const SampleLattice lattice = test::ObliqueLattice();
   const TransferFunctionTable table(
     TransferFunction::MakePreset(OpacityPreset::NearlyOpaque, -1.0, 2.0), -1.f, 2.f, 0.02);
   for (double threshold : { Infinity, 8.0 })
