@@ -3,7 +3,9 @@
 #pragma once
 
 // The paper's pipeline (Fig. 3) over any ranks (Ranks.h), one short function over its phases:
-//   1. assess every cell: small, large or culled (AssessCells.h), and cut the image into tiles
+//   1. assess every cell: small, large or culled (AssessCells.h; with early ray termination and
+//      Effects::OcclusionCulling, also those hidden behind the rank's own opaque front,
+//      CullOccluded.h), and cut the image into tiles
 //      (ImageTiling.h; sized by the estimated work, TileWork.h, unless equal tiles are asked);
 //   2. object-order sampling of the small cells, into partial composites (SampleCells.h);
 //   3. exchange: partial composites to their pixel's owner, large cells to every tile they
