@@ -9,9 +9,9 @@ namespace hvr
 
 const char* const RankFigures::Names[RankFigures::Count] = { "AssessSeconds",
   "ObjectOrderSamplingSeconds", "PartialCompositeSeconds", "EarlyRayTerminationSeconds",
-  "OcclusionCullingSeconds", "ShadingSeconds", "ExchangeSeconds",
-  "ImageOrderSamplingSeconds", "CompositingSeconds", "GatherSeconds", "TotalSeconds",
-  "SmallCells", "LargeCells", "CulledCells", "OccludedCells", "ReceivedCells", "LargeCellsSent", "Samples",
+  "OcclusionCullingSeconds", "ShadingSeconds", "ExchangeSeconds", "ImageOrderSamplingSeconds",
+  "CompositingSeconds", "GatherSeconds", "TotalSeconds", "SmallCells", "LargeCells",
+  "CulledCells", "OccludedCells", "ReceivedCells", "LargeCellsSent", "Samples",
   "PartialCompositesProduced", "PartialCompositesSent", "PartialCompositesReceived", "BytesSent",
   "BytesReceived", "MessagesSent", "MessagesReceived", "EstimatedBytesSent",
   "EstimatedBytesReceived", "SmallCellThreshold", "TilePixels", "EstimatedSamples",
