@@ -179,6 +179,14 @@ def equal_tile_ranks(ranks):
     return [r for r in ranks if r >= 256 or r == ranks[-1]]
 
 
+def source_commit():
+    """The commit of the sources the study ran from, or None outside a git checkout."""
+    done = subprocess.run(["git", "rev-parse", "--short", "HEAD"], stdout=subprocess.PIPE,
+                          stderr=subprocess.DEVNULL, text=True,
+                          cwd=os.path.dirname(os.path.abspath(__file__)))
+    return done.stdout.strip() if done.returncode == 0 else None
+
+
 def run(args):
     p = plan(args.quick)
     sections = Sections()
@@ -186,7 +194,8 @@ def run(args):
     runner = Runner(args, work, p["repeats"])
     study = {"plan": {k: v for k, v in p.items() if k != "datasets"},
              "datasets": {name: {"options": o, "paper_role": role}
-                          for name, (o, role) in p["datasets"].items()}}
+                          for name, (o, role) in p["datasets"].items()},
+             "commit": source_commit()}
     base_options = p["datasets"][p["base"]][0]
 
     print("scaling: %s at %s, every camera, ranks %s" % (p["base"], p["scaling_size"], p["ranks"]))
@@ -313,6 +322,8 @@ def write_doc(study, path, images_dir, prefix, command):
                "measured by that run on this 2-core machine, in one process with the scale "
                "model (`hvr-scale`, virtual ranks) or with real MPI processes "
                "(`mpiexec -n N hvr-render --threads 1`).\n" % command)
+    if study.get("commit"):
+        out.append("It ran from the sources at commit `%s`.\n" % study["commit"])
     if "elapsed" in study:
         e = study["elapsed"]
         out.append("The run took %.0f minutes (%s).\n" % (e["total"] / 60, ", ".join(
@@ -522,9 +533,12 @@ def main():
     parser.add_argument("--doc", default="docs/study.md")
     parser.add_argument("--images", default="docs/images")
     parser.add_argument("--from-json", help="write the doc from an earlier run's JSON")
+    parser.add_argument("--commit", help="with --from-json: the commit that run's sources were "
+                        "at, where its JSON does not say")
     args = parser.parse_args()
     if args.from_json:
         study = json.load(open(args.from_json))
+        study.setdefault("commit", args.commit)
     else:
         study = run(args)
         with open(args.json + ".part", "w") as f:
