@@ -282,8 +282,7 @@ def write_plots(study, images, prefix):
                 ys = [r["slowest"]["TotalSeconds"] if key is None else r[key] for r in ys]
                 ax.plot(ranks, ys, style, label=SHORT[mode])
             ax.set_xscale("log", base=2)
-            if what == "time":
-                ax.set_yscale("log")
+            ax.set_yscale("log")  # imbalances from 1 to 100 and more share the axes
             ax.set_title(camera)
             ax.set_xlabel("ranks (modelled)")
             ax.grid(True, which="both", alpha=0.3)
