@@ -349,6 +349,38 @@ TEST(Shading, ModesRanksAndDevicesAgree)
   }
 }
 
+// An effect the scene does not call for costs nothing, and the timing table says so: with
+// shading off, every rank's ShadingSeconds is exactly 0 in every order, with and without early
+// ray termination; with it on, the line is there.
+TEST(Shading, OffIsZeroInTheTimingTable)
+{
+  const TetMeshData mesh = Mesh();
+  const SampleLattice lattice = Lattice();
+  const TransferFunctionTable table(
+    TransferFunction::MakePreset(OpacityPreset::Dense, -1.0, 2.0), -1.f, 2.f, 0.02);
+  for (bool terminating : { false, true })
+    for (double threshold : { Infinity, 1.0, 8.0 })
+    {
+      Effects off;
+      off.EarlyRayTermination = terminating;
+      Effects on = Shaded(0.1, 0.8, 0.4, 30.0);
+      on.EarlyRayTermination = terminating;
+      std::vector<RankFigures> plain, shaded;
+      test::RenderOnRanks(mesh, lattice, table, threshold, IntegrationMode::Sampled, nullptr,
+        device::DeviceAdapter::Tbb, 2, off, TileSizing::ByWork, &plain);
+      test::RenderOnRanks(mesh, lattice, table, threshold, IntegrationMode::Sampled, nullptr,
+        device::DeviceAdapter::Tbb, 2, on, TileSizing::ByWork, &shaded);
+      double sum = 0;
+      for (std::size_t r = 0; r < plain.size(); ++r)
+      {
+        EXPECT_EQ(plain[r].Values[RankFigures::ShadingSeconds], 0.0)
+          << "rank " << r << ", threshold " << threshold << ", termination " << terminating;
+        sum += shaded[r].Values[RankFigures::ShadingSeconds];
+      }
+      EXPECT_GT(sum, 0.0) << "threshold " << threshold << ", termination " << terminating;
+    }
+}
+
 // The factors of one sample by hand: a normal along the headlight gives Ambient + Diffuse and,
 // seen along the light, a highlight of Specular; the opposite normal the same (two-sided).
 TEST(Shading, FactorsOfANormalFacingTheHeadlight)

@@ -95,7 +95,7 @@ TileTimes SampleTile(const TetMesh& mesh, const std::uint32_t* cells, std::size_
       build(local, out);
   buffer.Clear(pixels);
   times.Sampling = Seconds(t0, t1);
-  times.Shading = Seconds(t1, t2);
+  times.Shading = lights ? Seconds(t1, t2) : 0; // with shading off it costs nothing, and says so
   times.Partials = Seconds(t2, Clock::now());
   return times;
 }
@@ -345,7 +345,7 @@ TileTimes TerminatedSampleTile(const TetMesh& mesh, const std::uint32_t* cells,
     else
       build(local, out);
   buffer.Clear(pixels);
-  times.Shading = Seconds(t3, t4);
+  times.Shading = lights ? Seconds(t3, t4) : 0;
   times.Partials = Seconds(t4, Clock::now());
   times.Termination = termination;
   return times;
