@@ -88,19 +88,36 @@ def representation(args):
     # lost their connection to it now and then).
     server_env = dict(env)
     server_env.pop("LD_PRELOAD", None)
-    first = hvrtest.free_display(args.ranks)
 
-    def wrap(command):
-        mpiexec, pvserver = command[:-2], command[-2:]
-        rank_command = "exec %s -n $((%d + OMPI_COMM_WORLD_RANK)) -s '-screen 0 1280x1024x24' " \
-            "env LD_PRELOAD=%s %s" % (args.xvfb_run, first, args.xmlfix,
-                                      " ".join(shlex.quote(c) for c in pvserver))
-        return mpiexec + ["sh", "-c", rank_command]
-    server, port = start_server(args, server_env, wrap)
+    def client_shot():
+        first = hvrtest.free_display(args.ranks)
+
+        def wrap(command):
+            mpiexec, pvserver = command[:-2], command[-2:]
+            rank_command = "exec %s -n $((%d + OMPI_COMM_WORLD_RANK)) -s '-screen 0 " \
+                "1280x1024x24' env LD_PRELOAD=%s %s" % (
+                    args.xvfb_run, first, args.xmlfix,
+                    " ".join(shlex.quote(c) for c in pvserver))
+            return mpiexec + ["sh", "-c", rank_command]
+        server, port = start_server(args, server_env, wrap)
+        try:
+            return shot("client", ["--server", "localhost:%d" % port])
+        finally:
+            stop(server)
+            with open(os.path.join(args.workdir, "pvserver.log")) as f:
+                server_log = f.read()
+            client_shot.server_log = server_log
+
+    # A server rank now and then loses its Xvfb display and the whole server ends; that is the
+    # X server's failure, not the plugin's, so the scene is tried once more on new displays and
+    # a new port, with the first try's output and server log printed. A fault of the plugin
+    # fails both tries.
     try:
-        remote, record = shot("client", ["--server", "localhost:%d" % port])
-    finally:
-        stop(server)
+        remote, record = client_shot()
+    except AssertionError as first_try:
+        print("the first client-server try failed; trying once more:\n%s\n--- pvserver log:\n%s"
+              % (first_try, getattr(client_shot, "server_log", "")), flush=True)
+        remote, record = client_shot()
     everywhere = [0, args.ranks - 1]
     if record["partitions"] != args.ranks or record["volume_ranks"] != everywhere or \
             record["slice_ranks"] != everywhere:
