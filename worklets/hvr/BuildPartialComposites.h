@@ -26,6 +26,17 @@ namespace hvr
 namespace worklet
 {
 
+/// The length of a sample of pixel (x, y)'s ray in unit distances, which the opacity's
+/// exponent is scaled by. At most 1e30: a unit distance of 1e-40 would make the ratio infinite,
+/// and a transparent sample's exponent 0 x infinity NaN; 1e30 is opaque after one sample all
+/// the same.
+inline float DistanceRatio(
+  const SampleLattice& l, const TransferFunctionTable& table, int x, int y)
+{
+  const double ratio = l.Step * Length(l.RayDirection(x, y)) / table.GetUnitDistance();
+  return float(ratio < 1e30 ? ratio : 1e30);
+}
+
 struct BuildPartialComposites
 {
   BuildPartialComposites(const SampleLattice& lattice, const TransferFunctionTable& table,
@@ -71,10 +82,7 @@ struct BuildPartialComposites
     const int x = this->Tile.X0 + local % this->Tile.Width();
     const int y = this->Tile.Y0 + local / this->Tile.Width();
     const std::size_t pixel = std::size_t(y) * l.Width + x;
-    // At most 1e30: a unit distance of 1e-40 would make the ratio infinite, and a transparent
-    // sample's exponent 0 x infinity NaN; 1e30 is opaque after one sample all the same.
-    const double ratio = l.Step * Length(l.RayDirection(x, y)) / this->Table.GetUnitDistance();
-    const float distanceRatio = float(ratio < 1e30 ? ratio : 1e30);
+    const float distanceRatio = DistanceRatio(l, this->Table, x, y);
     const float* column = &this->Buffer.Values[std::size_t(local) * l.SamplesPerRay];
     int k = first;
     while (k <= last)

@@ -2,6 +2,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "CullOccluded.h"
 
+#include "BuildPartialComposites.h"
 #include "SampleCells.h"
 
 #include <algorithm>
@@ -105,10 +106,7 @@ struct Band
     this->BlockStop.assign(std::size_t(this->Blocks()) * std::size_t(y1 - y0 + 1), l.SamplesPerRay);
     for (int y = y0; y <= y1; ++y)
       for (int x = 0; x < l.Width; ++x)
-      {
-        const double ratio = l.Step * Length(l.RayDirection(x, y)) / table.GetUnitDistance();
-        this->Ratio[this->Index(x, y)] = float(ratio < 1e30 ? ratio : 1e30);
-      }
+        this->Ratio[this->Index(x, y)] = worklet::DistanceRatio(l, table, x, y);
   }
 
   std::size_t Index(int x, int y) const { return std::size_t(y - this->Y0) * this->Width + x; }

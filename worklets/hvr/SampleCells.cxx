@@ -240,9 +240,7 @@ TileTimes TerminatedSampleTile(const TetMesh& mesh, const std::uint32_t* cells,
     followed[local] = 0;
     exponent[local] = 0.0;
     const int x = tile.X0 + local % width, y = tile.Y0 + local / width;
-    const double ratio =
-      lattice.Step * Length(lattice.RayDirection(x, y)) / table.GetUnitDistance();
-    distanceRatio[local] = float(ratio < 1e30 ? ratio : 1e30);
+    distanceRatio[local] = worklet::DistanceRatio(lattice, table, x, y);
   }
   const double limit = std::log2(TerminationTransmittance);
   int running = pixels;   // pixels that have not stopped
