@@ -48,12 +48,21 @@ def main():
         script = os.path.join(work, "snippet.py")
         with open(script, "w") as f:
             f.write(code)
-        command = [args.xvfb_run, "-n", str(hvrtest.free_display()), "-s", "-screen 0 1280x1024x24", "env",
-                   "LD_PRELOAD=" + os.path.join(args.build, "lib", "libhvrXMLReparseFix.so"),
-                   args.pvpython, "snippet.py"]
         print("+ snippet %d: %s" % (i, code.splitlines()[-1]), flush=True)
-        done = subprocess.run(command, cwd=work, stdout=subprocess.PIPE,
-                              stderr=subprocess.STDOUT, text=True, timeout=300)
+        # A fresh Xvfb now and then refuses pvpython's connection ("bad X server connection"):
+        # the X server's failure, not the snippet's, so that one failure is tried once more on a
+        # new display. Any other failure, or that one twice, fails the test.
+        for attempt in (1, 2):
+            command = [args.xvfb_run, "-n", str(hvrtest.free_display()), "-s",
+                       "-screen 0 1280x1024x24", "env",
+                       "LD_PRELOAD=" + os.path.join(args.build, "lib", "libhvrXMLReparseFix.so"),
+                       args.pvpython, "snippet.py"]
+            done = subprocess.run(command, cwd=work, stdout=subprocess.PIPE,
+                                  stderr=subprocess.STDOUT, text=True, timeout=300)
+            if done.returncode == 0 or "bad X server connection" not in done.stdout:
+                break
+            print("snippet %d: the X server refused the connection; trying once more" % i,
+                  flush=True)
         if done.returncode != 0:
             raise AssertionError("snippet %d failed (exit %d):\n%s\n%s" % (
                 i, done.returncode, code, done.stdout))
