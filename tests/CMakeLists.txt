@@ -2,6 +2,7 @@
 # SPDX-License-Identifier: BSD-3-Clause
 add_executable(UnitTestWorklets worklets/UnitTestRenderer.cxx worklets/UnitTestImageTiling.cxx
   worklets/UnitTestExactIntegration.cxx worklets/UnitTestHardCases.cxx worklets/UnitTestEffects.cxx
+  worklets/UnitTestDevice.cxx
   worklets/UnitTestCostFit.cxx worklets/UnitTestOcclusionCulling.cxx)
 target_link_libraries(UnitTestWorklets PRIVATE hvrWorklets GTest::gtest_main)
 gtest_discover_tests(UnitTestWorklets DISCOVERY_TIMEOUT 60 TEST_PREFIX "UnitTestWorklets.")

@@ -16,11 +16,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 using namespace hvr;
@@ -482,8 +485,9 @@ TEST(Assessment, PointsProjectedOnceGiveEveryCellsOwnFootprint)
       footprints[way].resize(n);
       classes[way].resize(n);
       estimates[way].resize(n);
+      std::atomic<bool> invalid{ false };
       worklet::AssessCells assess(mesh, lattice, table, 64.0, footprints[way].data(),
-        classes[way].data(), estimates[way].data());
+        classes[way].data(), estimates[way].data(), &invalid);
       if (way == 1)
         assess.Projected = projected.data();
       for (std::size_t t = 0; t < n; ++t)
@@ -511,4 +515,79 @@ TEST(Assessment, PointsProjectedOnceGiveEveryCellsOwnFootprint)
     if (preset == CameraPreset::Inside)
       EXPECT_GT(straddling, 0u) << "the inside camera has cells across its first plane";
   }
+}
+
+// The assessment validates the mesh as it reads it (TetMesh::Validate is no longer a pass of its
+// own in the pipeline): each corruption is refused with Validate's own error, the first in
+// tetrahedron order, on both devices, with the points projected once (cells sharing points) and
+// without (four points a cell); a point no cell uses may be anything.
+TEST(Assessment, RefusesWhatValidateRefusesWithItsError)
+{
+  const SampleLattice lattice = test::ObliqueLattice();
+  const TransferFunctionTable table(test::Constant(-2, 2, 0.5, 1, 1, 1), -2.f, 2.f, lattice.Step);
+  const TetMeshData shared = test::ObliqueGrid();
+  // The same cells with four points of their own each.
+  TetMeshData apart;
+  for (std::size_t i = 0; i < shared.Connectivity.size(); ++i)
+  {
+    const std::int64_t id = shared.Connectivity[i];
+    apart.Points.insert(apart.Points.end(), &shared.Points[3 * id], &shared.Points[3 * id] + 3);
+    apart.Scalars.push_back(shared.Scalars[id]);
+    apart.Connectivity.push_back(std::int64_t(i));
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  using Corrupt = std::function<void(TetMeshData&)>;
+  const std::vector<std::pair<std::string, Corrupt>> corruptions = {
+    { "id past the points", [](TetMeshData& m) { m.Connectivity[4 * 700 + 2] = 1 << 30; } },
+    { "negative id", [](TetMeshData& m) { m.Connectivity[4 * 300 + 1] = -5; } },
+    { "two ids", [](TetMeshData& m) {
+        m.Connectivity[4 * 900] = -1;
+        m.Connectivity[4 * 200 + 3] = std::int64_t(m.Points.size());
+      } },
+    { "NaN coordinate", [&](TetMeshData& m) { m.Points[3 * m.Connectivity[4 * 500 + 1] + 1] = nan; } },
+    { "infinite coordinate",
+      [](TetMeshData& m) { m.Points[3 * m.Connectivity[4 * 10 + 3]] = HUGE_VAL; } },
+    { "NaN scalar", [&](TetMeshData& m) { m.Scalars[m.Connectivity[4 * 1000 + 2]] = float(nan); } },
+    { "infinite scalar", [](TetMeshData& m) { m.Scalars[m.Connectivity[4 * 50]] = -HUGE_VALF; } },
+  };
+  for (const TetMeshData* whole : std::vector<const TetMeshData*>{ &shared, &apart })
+    for (device::DeviceAdapter adapter : { device::DeviceAdapter::Serial, device::DeviceAdapter::Tbb })
+    {
+      const device::Invoker invoker(adapter);
+      for (const auto& [name, corrupt] : corruptions)
+      {
+        TetMeshData bad = *whole;
+        corrupt(bad);
+        std::string expected, got;
+        try
+        {
+          bad.View().Validate();
+        }
+        catch (const Error& e)
+        {
+          expected = e.what();
+        }
+        ASSERT_FALSE(expected.empty()) << name;
+        try
+        {
+          AssessAllCells(invoker, bad.View(), lattice, table, 64.0, false, true);
+        }
+        catch (const Error& e)
+        {
+          got = e.what();
+        }
+        EXPECT_EQ(got, expected) << name << (whole == &shared ? ", shared points" : ", apart");
+      }
+      // A point no cell uses, NaN: the mesh is whole, and assessed as without that point.
+      TetMeshData extra = *whole;
+      extra.Points.insert(extra.Points.end(), { nan, 0.0, nan });
+      extra.Scalars.push_back(float(nan));
+      const CellAssessment a = AssessAllCells(invoker, whole->View(), lattice, table, 64.0);
+      const CellAssessment b = AssessAllCells(invoker, extra.View(), lattice, table, 64.0);
+      EXPECT_GT(a.SmallCells + a.LargeCells, 0u);
+      EXPECT_EQ(a.SmallCells, b.SmallCells);
+      EXPECT_EQ(a.LargeCells, b.LargeCells);
+      EXPECT_EQ(a.CulledCells, b.CulledCells);
+      EXPECT_TRUE(std::equal(a.Estimates.begin(), a.Estimates.end(), b.Estimates.begin()));
+    }
 }

@@ -4,6 +4,8 @@
 
 #include "Error.h"
 
+#include <atomic>
+#include <cmath>
 #include <limits>
 
 namespace hvr
@@ -17,13 +19,17 @@ CellAssessment AssessAllCells(const device::Invoker& invoker, const TetMesh& mes
     throw Error("more than 2^32 tetrahedra on one process; distribute the mesh over more ranks");
   if (!(threshold >= 1.0))
     throw Error("the small-cell threshold must be at least 1 (1 = image order, inf = object order)");
+  if (mesh.NumberOfTets > 0 &&
+    (!mesh.Points || !mesh.Connectivity || !mesh.Scalars || mesh.NumberOfPoints == 0))
+    mesh.Validate(); // throws: the mesh lacks an array
   CellAssessment result;
   const std::size_t n = mesh.NumberOfTets;
+  std::atomic<bool> invalid{ false };
   result.Footprints.resize(n);
   result.Classes.resize(n);
   result.Estimates.resize(n);
   worklet::AssessCells assess(mesh, lattice, table, threshold, result.Footprints.data(),
-    result.Classes.data(), result.Estimates.data(), exact);
+    result.Classes.data(), result.Estimates.data(), &invalid, exact);
   if (nearestDepths)
   {
     result.NearestDepths.resize(n);
@@ -38,11 +44,18 @@ CellAssessment AssessAllCells(const device::Invoker& invoker, const TetMesh& mes
     projected.resize(3 * mesh.NumberOfPoints);
     invoker(mesh.NumberOfPoints, [&](std::size_t i) {
       double* p = &projected[3 * i];
-      lattice.Project(mesh.Point(std::int64_t(i)), p[0], p[1], p[2]);
+      const Vec3 point = mesh.Point(std::int64_t(i));
+      if (!(std::isfinite(point.X) && std::isfinite(point.Y) && std::isfinite(point.Z)))
+        invalid.store(true, std::memory_order_relaxed);
+      lattice.Project(point, p[0], p[1], p[2]);
     });
     assess.Projected = projected.data();
   }
   invoker(n, assess);
+  // The first error in tetrahedron order, as the serial check reports it. A point no cell uses
+  // may have raised the flag alone: then the mesh is whole.
+  if (invalid.load())
+    mesh.Validate();
   for (CellClass c : result.Classes)
   {
     result.SmallCells += c == CellClass::Small;

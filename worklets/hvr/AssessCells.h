@@ -8,12 +8,14 @@
 // estimate is zero (outside the view or between two sample planes) or when its scalar range maps
 // to zero opacity; otherwise it is small when the estimate is below the threshold and large when
 // not. Threshold 1 makes every visible cell large (image order), infinity makes all small
-// (object order).
+// (object order). A cell culled for its scalar range gets no footprint (empty) and no estimate
+// (0): nothing reads them.
 
 #include "SampleLattice.h"
 #include "TetMesh.h"
 #include "TransferFunction.h"
 
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 
@@ -48,7 +50,7 @@ struct AssessCells
 {
   AssessCells(const TetMesh& mesh, const SampleLattice& lattice,
     const TransferFunctionTable& table, double threshold, CellFootprint* footprints,
-    CellClass* classes, float* estimates, bool exact = false)
+    CellClass* classes, float* estimates, std::atomic<bool>* invalid, bool exact = false)
     : Mesh(mesh)
     , Lattice(lattice)
     , Table(table)
@@ -57,6 +59,7 @@ struct AssessCells
     , Classes(classes)
     , Estimates(estimates)
     , Exact(exact)
+    , Invalid(invalid)
   {
   }
 
@@ -72,6 +75,37 @@ struct AssessCells
       ymin = Min(ymin, py);
       ymax = Max(ymax, py);
     };
+    // The mesh's own check (TetMesh::Validate), made as the cell is read: a cell that refers
+    // to a point outside the mesh is not read further, and the caller checks the mesh again
+    // serially for the error to report.
+    for (int i = 0; i < 4; ++i)
+      if (std::uint64_t(c[i]) >= this->Mesh.NumberOfPoints)
+      {
+        this->Invalid->store(true, std::memory_order_relaxed);
+        this->Cull(tet);
+        return;
+      }
+    // A cell whose scalar range maps to zero opacity is culled before its geometry is looked
+    // at: often most of a data set (the air around a scan).
+    float s[4];
+    this->Mesh.TetScalars(tet, s);
+    if (!(std::isfinite(s[0]) && std::isfinite(s[1]) && std::isfinite(s[2]) && std::isfinite(s[3])))
+      this->Invalid->store(true, std::memory_order_relaxed);
+    const float low = Min(Min(s[0], s[1]), Min(s[2], s[3]));
+    const float high = Max(Max(s[0], s[1]), Max(s[2], s[3]));
+    if (this->Table.IsTransparent(low, high))
+    {
+      // The projection checked every point already; where there is none, check these.
+      if (!this->Projected)
+        for (int i = 0; i < 4; ++i)
+        {
+          const Vec3 p = this->Mesh.Point(c[i]);
+          if (!(std::isfinite(p.X) && std::isfinite(p.Y) && std::isfinite(p.Z)))
+            this->Invalid->store(true, std::memory_order_relaxed);
+        }
+      this->Cull(tet);
+      return;
+    }
     bool beyond = false; // every vertex at or beyond the first plane, projected already
     if (this->Projected)
     {
@@ -96,6 +130,8 @@ struct AssessCells
       for (int i = 0; i < 4; ++i)
       {
         v[i] = this->Mesh.Point(c[i]);
+        if (!(std::isfinite(v[i].X) && std::isfinite(v[i].Y) && std::isfinite(v[i].Z)))
+          this->Invalid->store(true, std::memory_order_relaxed);
         z[i] = Dot(v[i] - l.Eye, l.Forward);
         zmin = Min(zmin, z[i]);
         zmax = Max(zmax, z[i]);
@@ -146,15 +182,20 @@ struct AssessCells
     this->Estimates[tet] = float(estimate);
     if (this->Nearest)
       this->Nearest[tet] = DepthRoundedDown(zmin);
-
-    float s[4];
-    this->Mesh.TetScalars(tet, s);
-    const float low = Min(Min(s[0], s[1]), Min(s[2], s[3]));
-    const float high = Max(Max(s[0], s[1]), Max(s[2], s[3]));
-    if (estimate == 0 || this->Table.IsTransparent(low, high))
+    if (estimate == 0)
       this->Classes[tet] = CellClass::Culled;
     else
       this->Classes[tet] = double(estimate) < this->Threshold ? CellClass::Small : CellClass::Large;
+  }
+
+  /// A cell culled before its footprint was found: no pixels, no samples.
+  void Cull(std::size_t tet) const
+  {
+    this->Footprints[tet] = CellFootprint{ 0, -1, 0, -1 };
+    this->Estimates[tet] = 0.f;
+    if (this->Nearest)
+      this->Nearest[tet] = HUGE_VALF;
+    this->Classes[tet] = CellClass::Culled;
   }
 
   TetMesh Mesh;
@@ -165,6 +206,9 @@ struct AssessCells
   CellClass* Classes;
   float* Estimates;
   bool Exact; ///< the integration mode is exact: no cell is culled for missing every plane
+  /// Set when a cell fails one of TetMesh::Validate's checks (its point ids, its points'
+  /// coordinates, its scalars), or a projected point's coordinates are not finite.
+  std::atomic<bool>* Invalid;
   /// Optional: each point's projection (x and y in pixels, view depth), as
   /// SampleLattice::Project gives it, three doubles a point. A vertex is shared by many cells, so
   /// projecting each point once costs less than projecting every cell's four vertices; the
@@ -202,7 +246,8 @@ struct CellAssessment
   void Classify(const device::Invoker& invoker, double threshold);
 };
 
-/// Runs AssessCells over every tetrahedron of the mesh.
+/// Runs AssessCells over every tetrahedron of the mesh. It validates the mesh as it reads it:
+/// throws TetMesh::Validate's error when the mesh fails it.
 /// exact: for the exact integration mode (AssessCells::Exact). nearestDepths: also fill
 /// CellAssessment::NearestDepths.
 CellAssessment AssessAllCells(const device::Invoker& invoker, const TetMesh& mesh,

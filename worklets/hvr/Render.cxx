@@ -271,11 +271,10 @@ Image Render(Ranks& ranks, const device::Invoker& invoker, const std::vector<Tet
   PhaseTimer timer(ranks, progress);
   std::vector<RankFigures>& local = timer.Figures();
 
-  // 1. Assess; a threshold of 0 is chosen for this frame by the cost model (ThresholdModel.h),
-  // and the cells are classed again once it is known.
+  // 1. Assess (which validates each mesh as it reads it); a threshold of 0 is chosen for this
+  // frame by the cost model (ThresholdModel.h), and the cells are classed again once it is known.
   const bool choose = !(threshold >= 1.0);
   timer.ForEachRank(F::AssessSeconds, 0.04, [&](int i) {
-    meshes[i].Validate(invoker);
     work[i].Assessment =
       AssessAllCells(invoker, meshes[i], lattice, table, choose ? HUGE_VAL : threshold, exact,
         effects.EarlyRayTermination);

@@ -12,6 +12,7 @@
 #include <cstring>
 #include <memory>
 #include <mutex>
+#include <utility>
 
 namespace hvr
 {
@@ -563,7 +564,7 @@ std::vector<PartialComposite> SampleCellsInWindow(const device::Invoker& invoker
   const int tilesY = (window.Height() + TileSize - 1) / TileSize;
   const std::size_t tiles = std::size_t(tilesX) * tilesY;
 
-  // Bin the cells by the tiles their footprints overlap: count, scan, fill, sort by tile.
+  // Bin the cells by the tiles their footprints overlap.
   auto tileRange = [&](const CellFootprint& f, int& tx0, int& tx1, int& ty0, int& ty1) {
     const int x0 = std::max(f.X0, window.X0), x1 = std::min(f.X1, window.X1 - 1);
     const int y0 = std::max(f.Y0, window.Y0), y1 = std::min(f.Y1, window.Y1 - 1);
@@ -578,8 +579,8 @@ std::vector<PartialComposite> SampleCellsInWindow(const device::Invoker& invoker
     ty0 = (y0 - window.Y0) / TileSize;
     ty1 = (y1 - window.Y0) / TileSize;
   };
-  // Early ray termination bins the cells front to back (the sort is stable, so each tile's
-  // cells stay in that order).
+  // Early ray termination bins the cells front to back (the binning keeps the order, so each
+  // tile's cells are front to back).
   const Clock::time_point ordering = Clock::now();
   std::vector<float> nearest;
   const std::vector<std::uint32_t> ordered = effects.EarlyRayTermination
@@ -588,39 +589,49 @@ std::vector<PartialComposite> SampleCellsInWindow(const device::Invoker& invoker
   const float* nearestDepth = nearestDepths ? nearestDepths : nearest.data();
   const double orderingSeconds = Seconds(ordering, Clock::now());
   const std::vector<std::uint32_t>& binned = effects.EarlyRayTermination ? ordered : cells;
-  std::vector<std::uint32_t> counts(binned.size()), offsets;
-  invoker(binned.size(), [&](std::size_t i) {
-    int tx0, tx1, ty0, ty1;
-    tileRange(footprints[binned[i]], tx0, tx1, ty0, ty1);
-    counts[i] = std::uint32_t(std::max(0, tx1 - tx0 + 1) * std::max(0, ty1 - ty0 + 1));
-  });
-  const std::size_t pairs = invoker.ExclusiveScan(counts, offsets);
-  std::vector<std::uint32_t> tileOfPair(pairs), cellOfPair(pairs);
-  invoker(binned.size(), [&](std::size_t i) {
-    int tx0, tx1, ty0, ty1;
-    tileRange(footprints[binned[i]], tx0, tx1, ty0, ty1);
-    std::size_t out = offsets[i];
-    for (int ty = ty0; ty <= ty1; ++ty)
-      for (int tx = tx0; tx <= tx1; ++tx)
-      {
-        tileOfPair[out] = std::uint32_t(ty * tilesX + tx);
-        cellOfPair[out++] = binned[i];
-      }
-  });
-  invoker.SortByKey(tileOfPair, cellOfPair);
-  std::vector<std::size_t> tileCounts(tiles, 0), tileStart;
-  for (std::uint32_t t : tileOfPair)
-    ++tileCounts[t];
-  tileStart.reserve(tiles + 1);
-  invoker.ExclusiveScan(tileCounts, tileStart);
-  tileStart.push_back(pairs);
+  // Each tile's cells, in their order above: a counting sort. Each block of cells counts its
+  // cell-tile pairs by tile, a scan gives each block its first slot in every tile (after the
+  // earlier blocks'), and the blocks fill their slots in parallel. At most 64 blocks, so the
+  // counts take at most 64 words a tile.
+  const std::size_t n = binned.size();
+  const std::size_t block = std::max<std::size_t>(std::size_t(1) << 14, (n + 63) / 64);
+  const std::size_t blocks = (n + block - 1) / block;
+  std::vector<std::size_t> slots(blocks * tiles, 0);
+  auto forEachPair = [&](std::size_t b, auto&& pair) {
+    for (std::size_t i = b * block; i < std::min(n, (b + 1) * block); ++i)
+    {
+      int tx0, tx1, ty0, ty1;
+      tileRange(footprints[binned[i]], tx0, tx1, ty0, ty1);
+      for (int ty = ty0; ty <= ty1; ++ty)
+        for (int tx = tx0; tx <= tx1; ++tx)
+          pair(std::size_t(ty) * std::size_t(tilesX) + std::size_t(tx), binned[i]);
+    }
+  };
+  invoker(blocks, [&](std::size_t b) {
+    std::size_t* count = &slots[b * tiles];
+    forEachPair(b, [&](std::size_t t, std::uint32_t) { ++count[t]; });
+  }, 1);
+  std::vector<std::size_t> tileStart(tiles + 1);
+  std::size_t pairs = 0;
+  for (std::size_t t = 0; t < tiles; ++t)
+  {
+    tileStart[t] = pairs;
+    for (std::size_t b = 0; b < blocks; ++b)
+      pairs += std::exchange(slots[b * tiles + t], pairs);
+  }
+  tileStart[tiles] = pairs;
+  std::vector<std::uint32_t> cellOfPair(pairs);
+  invoker(blocks, [&](std::size_t b) {
+    std::size_t* next = &slots[b * tiles];
+    forEachPair(b, [&](std::size_t t, std::uint32_t cell) { cellOfPair[next[t]++] = cell; });
+  }, 1);
+  std::vector<std::size_t>().swap(slots);
 
   // The tiles some cell overlaps; a rank with few cells has few, in an image of thousands.
   std::vector<std::uint32_t> occupied;
   for (std::size_t t = 0; t < tiles; ++t)
-    if (tileCounts[t] > 0)
+    if (tileStart[t + 1] > tileStart[t])
       occupied.push_back(std::uint32_t(t));
-  std::vector<std::size_t>().swap(tileCounts);
 
   const std::vector<float> leastOpacity =
     effects.EarlyRayTermination ? LeastOpacity(table) : std::vector<float>();

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -130,7 +131,10 @@ public:
   }
 
   /// Stable sort of values by unsigned integer keys (LSD radix sort, 8 bits a pass, skipping
-  /// passes above the largest key). keys and values are permuted together.
+  /// passes above the largest key). keys and values are permuted together. The keys are cut into
+  /// blocks that count their digits and scatter them in parallel, each block to its own slots
+  /// (after every earlier block's elements of the same digit): a stable sort has one result, so
+  /// it is the same on every device and thread count.
   template <typename Key, typename Value>
   void SortByKey(std::vector<Key>& keys, std::vector<Value>& values) const
   {
@@ -140,30 +144,61 @@ public:
     {
       return;
     }
-    Key largest = 0;
-    for (Key key : keys)
-    {
-      largest = std::max(largest, key);
-    }
+    constexpr std::size_t block = std::size_t(1) << 16;
+    const std::size_t blocks = (n + block - 1) / block;
+    auto range = [&](std::size_t b, std::size_t& begin, std::size_t& end) {
+      begin = b * block;
+      end = std::min(n, begin + block);
+    };
+    std::vector<Key> largestOf(blocks, 0);
+    (*this)(blocks, [&](std::size_t b) {
+      std::size_t begin, end;
+      range(b, begin, end);
+      Key largest = 0;
+      for (std::size_t i = begin; i < end; ++i)
+      {
+        largest = std::max(largest, keys[i]);
+      }
+      largestOf[b] = largest;
+    }, 1);
+    const Key largest = *std::max_element(largestOf.begin(), largestOf.end());
     std::vector<Key> keysOut(n);
     std::vector<Value> valuesOut(n);
+    // slots[256 b + d]: block b's count of digit d, then the first slot of its elements of d.
+    std::vector<std::size_t> slots(256 * blocks);
     for (unsigned shift = 0; shift < 8 * sizeof(Key) && (largest >> shift) != 0; shift += 8)
     {
-      std::size_t histogram[257] = {};
-      for (std::size_t i = 0; i < n; ++i)
+      (*this)(blocks, [&](std::size_t b) {
+        std::size_t begin, end;
+        range(b, begin, end);
+        std::size_t* count = &slots[256 * b];
+        std::fill(count, count + 256, std::size_t(0));
+        for (std::size_t i = begin; i < end; ++i)
+        {
+          ++count[(keys[i] >> shift) & 0xFF];
+        }
+      }, 1);
+      std::size_t total = 0;
+      for (int d = 0; d < 256; ++d)
       {
-        ++histogram[((keys[i] >> shift) & 0xFF) + 1];
+        for (std::size_t b = 0; b < blocks; ++b)
+        {
+          const std::size_t count = slots[256 * b + d];
+          slots[256 * b + d] = total;
+          total += count;
+        }
       }
-      for (int b = 0; b < 256; ++b)
-      {
-        histogram[b + 1] += histogram[b];
-      }
-      for (std::size_t i = 0; i < n; ++i)
-      {
-        const std::size_t slot = histogram[(keys[i] >> shift) & 0xFF]++;
-        keysOut[slot] = keys[i];
-        valuesOut[slot] = values[i];
-      }
+      (*this)(blocks, [&](std::size_t b) {
+        std::size_t begin, end;
+        range(b, begin, end);
+        std::size_t* slot = &slots[256 * b];
+        for (std::size_t i = begin; i < end; ++i)
+        {
+          const std::size_t to = slot[(keys[i] >> shift) & 0xFF]++;
+          keysOut[to] = keys[i];
+          valuesOut[to] = values[i];
+        }
+      }, 1);
       keys.swap(keysOut);
       values.swap(valuesOut);
     }
