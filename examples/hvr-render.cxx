@@ -103,6 +103,9 @@ order ray casting. With no --input it renders the built-in MRI head as tetrahedr
                         work, chosen for each frame, or equal rectangles (the same image)
   --virtual-ranks N     render as N ranks in this one process (up to 8192): the same phases,
                         exchange, counts and per-rank timings as N MPI ranks
+  --concurrent-ranks C   virtual ranks that run at once, each on one thread (default 1: one
+                        after another on --threads threads); the same image and counts; the
+                        per-rank CPU times are then each rank's thread CPU time
   --output FILE.png     the image (default hvr.png)
   --output-raw FILE     the float RGBA image as raw little-endian floats, rows bottom up
   --timings FILE.json   per-rank, per-phase times and counts, and load imbalance

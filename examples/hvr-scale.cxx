@@ -29,6 +29,7 @@
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 namespace
 {
@@ -51,6 +52,10 @@ the paper's machine (the Cray XC30 Edison and its Aries network; the source is p
   --compute-factor F    multiplies each rank's measured compute: real ranks that run at once
                         share a node's memory system, a virtual rank runs alone (default 1;
                         make bench-scale measures it against real MPI ranks)
+  --concurrent-ranks C  virtual ranks that run at once, each on one thread of its own (default:
+                        the machine's cores); the same images and counts for any C. A rank's
+                        compute is its thread's CPU time (CLOCK_THREAD_CPUTIME_ID), which ranks
+                        running at once on other cores do not add to
   --repeats R           renders each case R times and keeps, for each rank and phase, its
                         fastest time (default 1): a shared machine only ever adds time, and
                         the counts must come out the same every time
@@ -314,6 +319,8 @@ int main(int argc, char* argv[])
       throw hvr::Error("--tiles needs at least one of work, equal");
     options.Tiles = scale.Tiles[0];
     options.Threads = 1; // one thread a virtual rank: one core of a node
+    if (options.ConcurrentRanks == 0)
+      options.ConcurrentRanks = int(std::max(1u, std::thread::hardware_concurrency()));
     options.Quiet = true;
   }
   catch (const std::exception& e)

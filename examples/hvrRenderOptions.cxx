@@ -16,6 +16,7 @@
 #include <vtkDataObject.h>
 #include <vtkUnstructuredGrid.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
@@ -105,6 +106,8 @@ RenderOptions ParseRenderOptions(int argc, char* argv[], const ExtraOption& extr
       o.Refine = commandline::Integer(value(), a, 0);
     else if (a == "--virtual-ranks")
       o.VirtualRanks = commandline::Integer(value(), a);
+    else if (a == "--concurrent-ranks")
+      o.ConcurrentRanks = commandline::Integer(value(), a, 1);
     else if (a == "--output")
       o.Output = value();
     else if (a == "--output-raw")
@@ -195,6 +198,7 @@ void Configure(vtkHybridVolumeRenderer* filter, const RenderOptions& o)
   if (o.VirtualRanks < 0 || o.VirtualRanks > 8192)
     throw Error("--virtual-ranks must be between 1 and 8192");
   filter->SetVirtualRanks(o.VirtualRanks);
+  filter->SetConcurrentRanks(std::max(1, o.ConcurrentRanks));
   if (!(o.MemoryLimit >= 0))
     throw Error("--memory-limit takes megabytes, at least 0 (0: the available memory)");
   filter->SetMemoryLimit(o.MemoryLimit);

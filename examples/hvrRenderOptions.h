@@ -22,6 +22,9 @@ struct RenderOptions
   std::string Tiles = "work"; ///< --tiles equal|work (hvr::ParseTileSizing)
   int Stride = 5, SamplesPerRay = 1000, Width = 512, Height = 512, Threads = 0, VirtualRanks = 0;
   int Refine = 0; ///< times the input's tetrahedra are each cut into 8 (hvrRefine.h)
+  /// --concurrent-ranks N: virtual ranks run at once, one thread each; 0: the program's default
+  /// (1 for hvr-render, the machine's cores for hvr-scale)
+  int ConcurrentRanks = 0;
   double Threshold = 0, UnitDistance = 0; ///< Threshold 0: automatic
   double ErrorTarget = 0; ///< RMSE in colour units (1/255: one 8-bit step); 0: SamplesPerRay
   double MemoryLimit = 0;                 ///< megabytes a rank may use; 0: the available memory

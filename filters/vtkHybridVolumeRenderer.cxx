@@ -443,7 +443,7 @@ int vtkHybridVolumeRenderer::RequestData(
           this->UpdateProgress(f);
       },
       cellMemory, hvr::IntegrationMode(choice.Integration), effects,
-      hvr::TileSizing(this->TileSizing));
+      hvr::TileSizing(this->TileSizing), this->ConcurrentRanks);
   }
   catch (const std::exception& e)
   {
@@ -592,7 +592,8 @@ vtkHybridVolumeRenderer::ErrorTargetChoice vtkHybridVolumeRenderer::ChooseForErr
     std::vector<hvr::RankFigures> figures;
     const auto begin = std::chrono::steady_clock::now();
     hvr::Image image = hvr::Render(ranks, invoker, meshes, lattice, table, threshold, transparent,
-      figures, nullptr, cellMemory, integration, hvr::Effects(), hvr::TileSizing(this->TileSizing));
+      figures, nullptr, cellMemory, integration, hvr::Effects(), hvr::TileSizing(this->TileSizing),
+      this->ConcurrentRanks);
     std::vector<double> shared(2 * locals, 0.0);
     shared[1] = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
     if (ranks.Rank(0) == 0 && integration == hvr::IntegrationMode::Sampled)
@@ -687,6 +688,7 @@ void vtkHybridVolumeRenderer::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Decomposition: " << this->Decomposition << "\n";
   os << indent << "TileSizing: " << this->TileSizing << "\n";
   os << indent << "VirtualRanks: " << this->VirtualRanks << "\n";
+  os << indent << "ConcurrentRanks: " << this->ConcurrentRanks << "\n";
   os << indent << "RayEndDepths: " << this->RayEndDepths << "\n";
   os << indent << "InputIsLocalPiece: " << this->InputIsLocalPiece << "\n";
   os << indent << "Background: " << this->Background[0] << " " << this->Background[1] << " "

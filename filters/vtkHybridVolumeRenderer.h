@@ -307,6 +307,15 @@ public:
   ///@}
 
   ///@{
+  /// How many virtual ranks run at once, each on one thread of its own with its kernels on that
+  /// thread alone (hvr/PhaseTimer.h); the steps the ranks make together then run on one thread
+  /// too, and each rank's CPU times are its thread's CPU time. The image and every count are the
+  /// same for any value. Default 1: one rank after another, each on NumberOfThreads threads.
+  vtkSetClampMacro(ConcurrentRanks, int, 1, 1024);
+  vtkGetMacro(ConcurrentRanks, int);
+  ///@}
+
+  ///@{
   /// The memory each rank may use for the render's image, tiles and partial composites, in
   /// megabytes; a render estimated above it fails, on every rank, before allocating. Default 0:
   /// the memory available on the machine (MemAvailable).
@@ -373,6 +382,7 @@ protected:
   int Decomposition = DECOMPOSITION_PIECES;
   int TileSizing = TILES_BY_WORK;
   int VirtualRanks = 0;
+  int ConcurrentRanks = 1;
   double MemoryLimit = 0.0;
   vtkFloatArray* RayEndDepths = nullptr;
   bool InputIsLocalPiece = false;

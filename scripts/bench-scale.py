@@ -5,10 +5,12 @@
 
 1. The check, where reality exists here: the same scene on 2 and 4 MPI ranks (one thread each,
    `mpiexec -n N hvr-render --threads 1`) and on 2 and 4 virtual ranks (`hvr-scale`). Every
-   per-rank count must be identical. Each rank's compute in each phase is its process CPU time,
-   which time-slicing does not inflate when 4 ranks share 2 cores. A virtual rank runs alone on
-   a core, while real ranks run at once and share the memory system: the ratio measured /
-   virtual over all judged phases (geometric mean) is the calibration factor of that rank
+   per-rank count must be identical. Each rank's compute in each phase is its CPU time (a real
+   rank's process CPU time, a virtual rank's thread CPU time), which time-slicing does not
+   inflate when 4 ranks share 2 cores. Virtual ranks run as many at once as there are cores
+   (hvr-scale --concurrent-ranks), while all real ranks run at once and share the memory
+   system: the ratio measured / virtual over all judged phases (geometric mean) is the
+   calibration factor of that rank
    count, and each rank's calibrated compute in each phase must be within 25 % of the measured.
    Phases under 50 ms are listed but not judged: a scheduler's time slice is several ms.
    Each side runs --repeats times and keeps, rank by rank and phase by phase, its least time:

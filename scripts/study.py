@@ -329,8 +329,9 @@ def write_doc(study, path, images_dir, prefix, command):
             "%s %.0f s" % (k, v) for k, v in e.items() if k != "total")))
     out.append("## How the paper's machine is modelled\n")
     out.append("- **Ranks.** A modelled rank is one core: each virtual rank runs every phase on "
-               "the real kernels with one thread, and its compute is the process CPU time of "
-               "that phase: in the rank series %s of each scene, in the other tables %s "
+               "the real kernels with one thread, as many ranks at once as the machine has cores "
+               "(`--concurrent-ranks`), and its compute is the thread CPU time of that phase: "
+               "in the rank series %s of each scene, in the other tables %s "
                "(`--repeats`: other work on the machine only ever adds time). The paper's 256 "
                "nodes of 12 cores are %d ranks, %d a node (`--ranks-per-node`)." % (
                    renders(p.get("scaling_repeats", p["repeats"])), renders(p["repeats"]), n,

@@ -84,6 +84,7 @@ struct Settings
   std::string Array;
   int Decomposition = vtkHybridVolumeRenderer::DECOMPOSITION_PIECES;
   int VirtualRanks = 0;
+  int ConcurrentRanks = 1; ///< virtual ranks that run at once
   /// Off: these tests compare full renders of independent paths (modes, ranks, devices,
   /// refinements) sample for sample, which early ray termination, each rank stopping on its own
   /// cells, would blur by up to 1e-4. The filter's default, Auto, has tests of its own
@@ -115,6 +116,7 @@ inline Rendered RunFilter(
   filter->SetOpacityPreset(s.Opacity);
   filter->SetDecomposition(s.Decomposition);
   filter->SetVirtualRanks(s.VirtualRanks);
+  filter->SetConcurrentRanks(s.ConcurrentRanks);
   filter->SetEarlyRayTermination(s.EarlyRayTermination);
   filter->SetTileSizing(s.TileSizing);
   vtkNew<vtkPiecewiseFunction> constant;

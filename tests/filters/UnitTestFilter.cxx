@@ -23,6 +23,7 @@
 #include <vtkPoints.h>
 #include <vtkUnstructuredGrid.h>
 
+#include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -201,6 +202,71 @@ TEST(Filter, DummyControllerMatchesTheCoreRenderer)
 // (almost-transparent) the frame is the one of Off, bit for bit and sample for sample; where it
 // can (nearly-opaque) it is the one of On, within 1e-4 of Off and with fewer samples. The output
 // says which it was.
+/// Virtual ranks that run at once, each on a thread of its own, give the image and every count
+/// of every rank that they give one after another, bitwise: for every decomposition, in object,
+/// image and hybrid order (with the threshold chosen for the frame), with tiles by work and
+/// equal, with early ray termination and its occlusion culling, and with more ranks at once than
+/// cores.
+TEST(VirtualRanks, ConcurrentRanksGiveTheSequentialImageAndEveryCount)
+{
+  auto fire = FireRoom();
+  Settings s;
+  s.Array = "t";
+  s.VirtualRanks = 5;
+  int count = 0;
+  const char* const* names = vtkHybridVolumeRenderer::TimingMetricNames(count);
+  auto expectSame = [&](const std::string& trace) {
+    SCOPED_TRACE(trace);
+    s.ConcurrentRanks = 1;
+    const Rendered sequential = RunFilter(fire, s);
+    ASSERT_TRUE(sequential.Ok) << sequential.Error;
+    EXPECT_GT(Total(sequential.Rgba), 0.0);
+    for (int concurrent : { 2, 3 })
+    {
+      s.ConcurrentRanks = concurrent;
+      const Rendered atOnce = RunFilter(fire, s);
+      ASSERT_TRUE(atOnce.Ok) << atOnce.Error;
+      EXPECT_EQ(atOnce.Rgba, sequential.Rgba) << concurrent << " at once";
+      for (int m = RankFigures::PhaseCount; m < count; ++m)
+      {
+        EXPECT_EQ(atOnce.PerRank(names[m]), sequential.PerRank(names[m]))
+          << names[m] << ", " << concurrent << " at once";
+        EXPECT_EQ(int(atOnce.PerRank(names[m]).size()), s.VirtualRanks) << names[m];
+      }
+    }
+  };
+  for (int d = vtkHybridVolumeRenderer::DECOMPOSITION_CONTIGUOUS;
+       d <= vtkHybridVolumeRenderer::DECOMPOSITION_RANDOM; ++d)
+    for (int mode : { vtkHybridVolumeRenderer::OBJECT_ORDER, vtkHybridVolumeRenderer::IMAGE_ORDER,
+           vtkHybridVolumeRenderer::HYBRID })
+    {
+      s.Decomposition = d;
+      s.Mode = mode;
+      s.Threshold = 0;
+      expectSame("decomposition " + std::to_string(d) + ", mode " + std::to_string(mode));
+    }
+  s.Decomposition = vtkHybridVolumeRenderer::DECOMPOSITION_SPATIAL;
+  s.TileSizing = vtkHybridVolumeRenderer::TILES_EQUAL;
+  expectSame("equal tiles");
+  s.TileSizing = vtkHybridVolumeRenderer::TILES_BY_WORK;
+  s.EarlyRayTermination = vtkHybridVolumeRenderer::EARLY_RAY_TERMINATION_ON;
+  expectSame("early ray termination");
+  // A failing rank is agreed on alike, one rank or several, whichever thread ran it.
+  s.EarlyRayTermination = vtkHybridVolumeRenderer::EARLY_RAY_TERMINATION_OFF;
+  for (const auto& [failure, message] : std::vector<std::pair<const char*, const char*>>{
+         { "3:ImageOrderSampling", "rank 3: failure injected in phase ImageOrderSampling" },
+         { "*:Assess", "ranks 0, 1, 2, 3, 4 failed; rank 0: failure injected in phase Assess" } })
+    for (int concurrent : { 1, 2 })
+    {
+      setenv("HVR_TEST_FAIL", failure, 1);
+      s.ConcurrentRanks = concurrent;
+      const Rendered failed = RunFilter(fire, s);
+      unsetenv("HVR_TEST_FAIL");
+      EXPECT_FALSE(failed.Ok);
+      EXPECT_NE(failed.Error.find(message), std::string::npos) << failed.Error;
+    }
+}
+
 TEST(EarlyRayTermination, FilterAutoRendersAsOffOrAsOnFromTheTransferFunction)
 {
   using F = vtkHybridVolumeRenderer;

@@ -265,6 +265,60 @@ TEST(Devices, TbbAndSerialGiveTheSameImage)
   }
 }
 
+/// The fixed-block reduce adds every item once, and its floating-point sum does not depend on
+/// the device: it is the block-by-block sum in block order, on TBB as on Serial.
+TEST(Devices, BlockReduceAddsEveryItemOnceInTheSameOrderOnEveryDevice)
+{
+  struct Sums
+  {
+    double Harmonic = 0;
+    std::uint64_t Items = 0, IndexSum = 0;
+  };
+  auto reduce = [](device::DeviceAdapter adapter, std::size_t n, std::size_t block) {
+    Sums into;
+    into.Harmonic = 0.5; // what `into` held before: block 0 adds to it
+    device::Invoker(adapter).BlockReduce(n, block, into, Sums(),
+      [](std::size_t begin, std::size_t end, Sums& sums) {
+        for (std::size_t i = begin; i < end; ++i)
+        {
+          sums.Harmonic += 1.0 / double(i + 1);
+          ++sums.Items;
+          sums.IndexSum += i;
+        }
+      },
+      [](Sums& sums, const Sums& b) {
+        sums.Harmonic += b.Harmonic;
+        sums.Items += b.Items;
+        sums.IndexSum += b.IndexSum;
+      });
+    return into;
+  };
+  for (const auto& [n, block] : std::vector<std::pair<std::size_t, std::size_t>>{
+         { 0, 16 }, { 1, 16 }, { 1000, 16 }, { 1000003, 1000 }, { 5000, 100000 } })
+  {
+    SCOPED_TRACE("n " + std::to_string(n) + ", block " + std::to_string(block));
+    const Sums tbb = reduce(device::DeviceAdapter::Tbb, n, block);
+    const Sums serial = reduce(device::DeviceAdapter::Serial, n, block);
+    EXPECT_EQ(tbb.Items, n);
+    EXPECT_EQ(tbb.IndexSum, n ? n * (n - 1) / 2 : 0);
+    EXPECT_EQ(serial.Items, n);
+    EXPECT_EQ(tbb.Harmonic, serial.Harmonic);
+    // The same sum written out: blocks of at least n / MaxBlocks items, each summed alone and
+    // added in order to what block 0 added to `into`.
+    const std::size_t size = std::max(
+      { block, std::size_t(1), (n + device::Invoker::MaxBlocks - 1) / device::Invoker::MaxBlocks });
+    double expected = 0.5;
+    for (std::size_t b = 0; b * size < n; ++b)
+    {
+      double sum = b == 0 ? expected : 0.0;
+      for (std::size_t i = b * size; i < std::min(n, (b + 1) * size); ++i)
+        sum += 1.0 / double(i + 1);
+      expected = b == 0 ? sum : expected + sum;
+    }
+    EXPECT_EQ(tbb.Harmonic, expected);
+  }
+}
+
 TEST(Camera, InsidePresetSeesTheDataAroundIt)
 {
   const TetMeshData mesh =

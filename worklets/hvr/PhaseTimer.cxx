@@ -2,7 +2,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "PhaseTimer.h"
 
+#include <oneapi/tbb/task_arena.h>
+
 #include <algorithm>
+#include <atomic>
+#include <exception>
+#include <thread>
 
 namespace hvr
 {
@@ -49,11 +54,58 @@ double LoadImbalance(const std::vector<RankFigures>& all, RankFigures::Metric me
   return sum > 0 ? slowest / (sum / double(all.size())) : 1.0;
 }
 
-PhaseTimer::Stamp PhaseTimer::Now()
+PhaseTimer::Stamp PhaseTimer::Now() const
 {
   timespec cpu;
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu);
+  clock_gettime(this->Concurrent > 1 ? CLOCK_THREAD_CPUTIME_ID : CLOCK_PROCESS_CPUTIME_ID, &cpu);
   return { std::chrono::steady_clock::now(), double(cpu.tv_sec) + 1e-9 * double(cpu.tv_nsec) };
+}
+
+void PhaseTimer::Run(const std::function<void(int, int)>& rank)
+{
+  const int count = this->Group.LocalCount();
+  if (this->Concurrent <= 1)
+  {
+    for (int i = 0; i < count; ++i)
+      rank(i, 0);
+    return;
+  }
+  // The ranks are taken in order by whichever thread is free; what a rank computes does not
+  // depend on which thread or slot runs it.
+  std::atomic<int> next{ 0 };
+  std::vector<std::exception_ptr> failures(std::size_t(this->Concurrent));
+  auto slot = [&](int s) {
+    try
+    {
+      oneapi::tbb::task_arena arena(1);
+      arena.execute([&] {
+        for (int i = next++; i < count; i = next++)
+          rank(i, s);
+      });
+    }
+    catch (...)
+    {
+      failures[std::size_t(s)] = std::current_exception();
+      next = count;
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int s = 1; s < this->Concurrent; ++s)
+    threads.emplace_back(slot, s);
+  slot(0);
+  for (std::thread& t : threads)
+    t.join();
+  for (const std::exception_ptr& failure : failures)
+    if (failure)
+      std::rethrow_exception(failure);
+}
+
+void PhaseTimer::OnOneThread(const std::function<void()>& step)
+{
+  if (this->Concurrent <= 1)
+    return step();
+  oneapi::tbb::task_arena arena(1);
+  arena.execute(step);
 }
 
 void PhaseTimer::Add(

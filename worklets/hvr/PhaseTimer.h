@@ -5,18 +5,31 @@
 // The render's bookkeeping: each rank's time in each phase of the paper's Table 1 and its counts,
 // and the load imbalance T_slowest / mean(T) (paper 5.4). A phase's time is non-idle time: a
 // phase that ranks make together (exchange, gather) starts its clock after a barrier, so one
-// rank's waiting for a slower one is not counted. Wall time is what the tables report; process
-// CPU time is kept beside it, because with one thread a rank it is the rank's compute even when
-// more ranks than cores share the machine (the scale model's check, hvr-scale).
+// rank's waiting for a slower one is not counted. Wall time is what the tables report; CPU time
+// is kept beside it, because with one thread a rank it is the rank's compute even when more ranks
+// than cores share the machine (the scale model's check, hvr-scale).
+//
+// The ranks of one process (virtual ranks) run one after another, or several at once: with
+// concurrentRanks = C > 1, each rank's phase runs on one of C threads, in a one-thread TBB arena
+// of its own (so its kernels run on that thread alone), and its CPU time is that thread's own
+// CPU clock (CLOCK_THREAD_CPUTIME_ID); one rank after another, it is the process's CPU clock,
+// which counts the rank's TBB threads. The steps the ranks make together run on one thread too
+// when C > 1. A phase that writes anything shared between ranks must then write it in a way
+// that does not depend on which rank comes first: the slot its phase is given (0 to Slots() - 1,
+// no two ranks at once on one slot) indexes accumulators of integers, whose sums are the same in
+// any order, and everything else a phase writes is its own rank's.
 
 #include "Error.h"
 #include "Progress.h"
 #include "Ranks.h"
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <ctime>
+#include <functional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace hvr
@@ -92,31 +105,38 @@ double LoadImbalance(const std::vector<RankFigures>& all, RankFigures::Metric me
 class PhaseTimer
 {
 public:
-  PhaseTimer(Ranks& ranks, const ProgressCallback& progress)
+  /// concurrentRanks: how many local ranks run at once (at least 1; the file's comment).
+  PhaseTimer(Ranks& ranks, const ProgressCallback& progress, int concurrentRanks = 1)
     : Group(ranks)
     , Progress(progress)
     , Local(ranks.LocalCount())
+    , Concurrent(std::max(1, std::min(concurrentRanks, ranks.LocalCount())))
   {
   }
 
-  /// Runs phase(local) for every local rank, one after another, adding each one's time to its
-  /// metric; then reports progress. A rank's failure (an exception, std::bad_alloc included) is
-  /// agreed on: every rank then throws the same hvr::Error, naming the failing ranks, before any
-  /// of them enters the next collective.
+  /// How many slots the phases of ForEachRank see: the ranks that run at once.
+  int Slots() const { return this->Concurrent; }
+
+  /// Runs phase(local) for every local rank, or phase(local, slot) where phase takes two ints,
+  /// adding each one's time to its metric; then reports progress. A rank's failure (an
+  /// exception, std::bad_alloc included) is agreed on: every rank then throws the same
+  /// hvr::Error, naming the failing ranks, before any of them enters the next collective.
   template <typename Phase>
   void ForEachRank(RankFigures::Metric metric, double progress, Phase&& phase)
   {
     const std::string name = RankFigures::PhaseName(metric);
     std::vector<std::string> errors(this->Group.LocalCount());
-    for (int i = 0; i < this->Group.LocalCount(); ++i)
-    {
-      const Stamp start = Now();
+    this->Run([&](int i, int slot) {
+      const Stamp start = this->Now();
       errors[i] = MessageOfFailure(name, [&] {
         InjectedFailure(name, this->Group.Rank(i));
-        phase(i);
+        if constexpr (std::is_invocable_v<Phase&, int, int>)
+          phase(i, slot);
+        else
+          phase(i);
       });
       this->Add(i, metric, start, 1.0, false);
-    }
+    });
     this->Agree(errors);
     this->Report(progress);
   }
@@ -135,8 +155,9 @@ public:
       errors[i] = MessageOfFailure(name, [&] { InjectedFailure(name, this->Group.Rank(i)); });
     this->Agree(errors);
     this->Group.Barrier();
-    const Stamp start = Now();
-    const std::string error = MessageOfFailure(name, phase);
+    const Stamp start = this->Now();
+    std::string error;
+    this->OnOneThread([&] { error = MessageOfFailure(name, phase); });
     this->Agree(std::vector<std::string>(this->Group.LocalCount(), error));
     for (int i = 0; i < this->Group.LocalCount(); ++i)
       this->Add(i, metric, start, 1.0 / double(this->Group.LocalCount()), transfer);
@@ -159,7 +180,13 @@ private:
     std::chrono::steady_clock::time_point Wall;
     double Cpu;
   };
-  static Stamp Now();
+  /// The wall clock, and the CPU clock of the file's comment.
+  Stamp Now() const;
+  /// Calls rank(local, slot) for every local rank: one after another on this thread (slot 0),
+  /// or on Slots() threads at once, each rank on one thread in a one-thread arena.
+  void Run(const std::function<void(int, int)>& rank);
+  /// Runs step on this thread alone when ranks run at once, else as it comes.
+  void OnOneThread(const std::function<void()>& step);
   /// Adds share of the time since start to the local rank's metric (and to its transfer time).
   void Add(int local, RankFigures::Metric metric, const Stamp& start, double share, bool transfer);
   /// Throws the agreed error when any rank failed.
@@ -178,6 +205,7 @@ private:
   Ranks& Group;
   ProgressCallback Progress;
   std::vector<RankFigures> Local;
+  int Concurrent;
 };
 
 } // namespace hvr

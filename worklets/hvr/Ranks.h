@@ -6,9 +6,9 @@
 // sees only this interface, so one pipeline serves three kinds of ranks:
 //   - MPI direct send (filters/hvrExchange.h): one rank per process, on a controller's
 //     communicator;
-//   - VirtualRanks (VirtualRanks.h): N ranks in one process, run one after another on the real
-//     kernels, their messages moved in memory and counted exactly; one virtual rank is the
-//     one-process render.
+//   - VirtualRanks (VirtualRanks.h): N ranks in one process, run one after another (or a few at
+//     once, PhaseTimer.h) on the real kernels, their messages moved in memory and counted
+//     exactly; one virtual rank is the one-process render.
 // A process runs LocalCount() of the Size() ranks; every per-rank argument below is a vector with
 // one entry per local rank, in the order of Rank(local).
 

@@ -16,6 +16,7 @@
 #include "TileWork.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -56,23 +57,32 @@ using F = RankFigures;
 
 /// Adds to f's EstimatedSamples those of the cells in window (each cell's estimate times the
 /// fraction of its footprint inside), and to its SmallCellPixels their pixels there if small.
-void CountEstimatedWork(const CellAssessment& a, const std::vector<std::uint32_t>& cells,
-  const PixelWindow& window, bool small, RankFigures& f)
+void CountEstimatedWork(const device::Invoker& invoker, const CellAssessment& a,
+  const std::vector<std::uint32_t>& cells, const PixelWindow& window, bool small, RankFigures& f)
 {
-  double samples = 0, pixels = 0;
-  for (std::uint32_t c : cells)
-  {
-    const CellFootprint& p = a.Footprints[c];
-    const double all = double(p.X1 - p.X0 + 1) * double(p.Y1 - p.Y0 + 1);
-    const double inside =
-      double(std::max(0, std::min(p.X1 + 1, window.X1) - std::max(p.X0, window.X0))) *
-      double(std::max(0, std::min(p.Y1 + 1, window.Y1) - std::max(p.Y0, window.Y0)));
-    samples += double(a.Estimates[c]) * inside / all;
-    pixels += inside;
-  }
-  f.Values[F::EstimatedSamples] += samples;
+  using Sums = std::array<double, 2>; // samples, pixels
+  Sums sums{};
+  invoker.BlockReduce(cells.size(), TileWork::BlockCells, sums, Sums{},
+    [&](std::size_t begin, std::size_t end, Sums& block) {
+      for (std::size_t k = begin; k < end; ++k)
+      {
+        const std::uint32_t c = cells[k];
+        const CellFootprint& p = a.Footprints[c];
+        const double all = double(p.X1 - p.X0 + 1) * double(p.Y1 - p.Y0 + 1);
+        const double inside =
+          double(std::max(0, std::min(p.X1 + 1, window.X1) - std::max(p.X0, window.X0))) *
+          double(std::max(0, std::min(p.Y1 + 1, window.Y1) - std::max(p.Y0, window.Y0)));
+        block[0] += double(a.Estimates[c]) * inside / all;
+        block[1] += inside;
+      }
+    },
+    [](Sums& into, const Sums& block) {
+      into[0] += block[0];
+      into[1] += block[1];
+    });
+  f.Values[F::EstimatedSamples] += sums[0];
   if (small)
-    f.Values[F::SmallCellPixels] += pixels;
+    f.Values[F::SmallCellPixels] += sums[1];
 }
 
 /// Phase 1 for one rank, once the threshold is known: its small and its large cells.
@@ -88,7 +98,7 @@ void ListCells(const device::Invoker& invoker, double threshold, bool chosen,
   f.Values[F::LargeCells] = double(work.Assessment.LargeCells);
   f.Values[F::CulledCells] = double(work.Assessment.CulledCells);
   f.Values[F::SmallCellThreshold] = threshold;
-  CountEstimatedWork(work.Assessment, work.Small, image, true, f);
+  CountEstimatedWork(invoker, work.Assessment, work.Small, image, true, f);
 }
 
 /// The assessment's nearest depths, for early ray termination; null when it has none.
@@ -110,7 +120,7 @@ void SampleReceivedCells(const device::Invoker& invoker, const SampleLattice& la
   {
     // The very cells the exchange would have copied, in the same order, with the footprints
     // their copies would get: the same samples (and image).
-    CountEstimatedWork(work.Assessment, work.Large, tile, false, f);
+    CountEstimatedWork(invoker, work.Assessment, work.Large, tile, false, f);
     const std::vector<PartialComposite> partials =
       SampleCellsInWindow(invoker, own, work.Large, work.Assessment.Footprints.data(), keys,
         table, tile, work.ImageOrder, nullptr, integration, effects,
@@ -124,7 +134,7 @@ void SampleReceivedCells(const device::Invoker& invoker, const SampleLattice& la
   const CellAssessment assessment = AssessAllCells(invoker, received, lattice, table, 1.0,
     integration == IntegrationMode::Exact, effects.EarlyRayTermination);
   const std::vector<std::uint32_t> large = assessment.Select(invoker, CellClass::Large);
-  CountEstimatedWork(assessment, large, tile, false, f);
+  CountEstimatedWork(invoker, assessment, large, tile, false, f);
   const std::vector<PartialComposite> partials =
     SampleCellsInWindow(invoker, received, large, assessment.Footprints.data(), keys, table,
       tile, work.ImageOrder, nullptr, integration, effects, NearestDepths(assessment));
@@ -137,40 +147,81 @@ void SampleReceivedCells(const device::Invoker& invoker, const SampleLattice& la
 /// the tiles it overlaps, and a large cell one record to each of them, which samples it into at
 /// most one partial composite for each of its pixels there. Per tile t: Incoming[3 t] partial
 /// composites, Incoming[3 t + 1] records and Incoming[3 t + 2] image-order partial composites,
-/// summed over every rank's cells.
+/// summed over every rank's cells. Every figure is a whole number, exact in a double, so the
+/// sums are the same in any order: each rank adds its cells in parallel blocks, into the sums of
+/// its slot (PhaseTimer.h), and Merge adds the slots up.
 struct ExchangeBound
 {
   std::vector<double> SentPartials, SentRecords; ///< for each local rank
   std::vector<double> Incoming;
   const ImageTiling& Tiling;
 
-  ExchangeBound(const ImageTiling& tiling, int localRanks)
+  struct Sums
+  {
+    double Partials = 0, Records = 0;
+    std::vector<double> Incoming;
+  };
+  Sums Zero;
+  std::vector<Sums> Slots;
+
+  ExchangeBound(const ImageTiling& tiling, int localRanks, int slots)
     : SentPartials(localRanks, 0.0)
     , SentRecords(localRanks, 0.0)
     , Incoming(3 * std::size_t(tiling.Count()), 0.0)
     , Tiling(tiling)
+    , Zero{ 0, 0, Incoming }
+    , Slots(std::size_t(slots), Zero)
   {
   }
 
-  /// Adds local rank i's cells (its assessment and cell lists, phase 1).
-  void Add(int i, const RankWork& w)
+  /// Adds local rank i's cells (its assessment and cell lists, phase 1), on its slot.
+  void Add(int i, const RankWork& w, const device::Invoker& invoker, int slot)
   {
     const CellFootprint* footprints = w.Assessment.Footprints.data();
-    for (std::uint32_t cell : w.Small)
+    auto fold = [](Sums& into, const Sums& block) {
+      into.Partials += block.Partials;
+      into.Records += block.Records;
+      for (std::size_t k = 0; k < into.Incoming.size(); ++k)
+        into.Incoming[k] += block.Incoming[k];
+    };
+    Sums& into = this->Slots[std::size_t(slot)];
+    into.Partials = into.Records = 0;
+    invoker.BlockReduce(w.Small.size(), TileWork::BlockCells, into, this->Zero,
+      [&](std::size_t begin, std::size_t end, Sums& sums) {
+        for (std::size_t k = begin; k < end; ++k)
+        {
+          const CellFootprint& f = footprints[w.Small[k]];
+          sums.Partials += double(f.X1 - f.X0 + 1) * double(f.Y1 - f.Y0 + 1);
+          this->Tiling.ForEachOverlap(f.X0, f.X1, f.Y0, f.Y1,
+            [&](int t, double inside) { sums.Incoming[3 * std::size_t(t)] += inside; });
+        }
+      },
+      fold);
+    invoker.BlockReduce(w.Large.size(), TileWork::BlockCells, into, this->Zero,
+      [&](std::size_t begin, std::size_t end, Sums& sums) {
+        for (std::size_t k = begin; k < end; ++k)
+        {
+          const CellFootprint& f = footprints[w.Large[k]];
+          this->Tiling.ForEachOverlap(f.X0, f.X1, f.Y0, f.Y1, [&](int t, double inside) {
+            sums.Records += 1;
+            sums.Incoming[3 * std::size_t(t) + 1] += 1;
+            sums.Incoming[3 * std::size_t(t) + 2] += inside;
+          });
+        }
+      },
+      fold);
+    this->SentPartials[i] = into.Partials;
+    this->SentRecords[i] = into.Records;
+  }
+
+  /// Adds the slots' sums into Incoming, once every local rank has been added.
+  void Merge()
+  {
+    for (Sums& slot : this->Slots)
     {
-      const CellFootprint& f = footprints[cell];
-      this->SentPartials[i] += double(f.X1 - f.X0 + 1) * double(f.Y1 - f.Y0 + 1);
-      this->Tiling.ForEachOverlap(f.X0, f.X1, f.Y0, f.Y1,
-        [&](int t, double inside) { this->Incoming[3 * std::size_t(t)] += inside; });
-    }
-    for (std::uint32_t cell : w.Large)
-    {
-      const CellFootprint& f = footprints[cell];
-      this->Tiling.ForEachOverlap(f.X0, f.X1, f.Y0, f.Y1, [&](int t, double inside) {
-        this->SentRecords[i] += 1;
-        this->Incoming[3 * std::size_t(t) + 1] += 1;
-        this->Incoming[3 * std::size_t(t) + 2] += inside;
-      });
+      for (std::size_t k = 0; k < this->Incoming.size(); ++k)
+        this->Incoming[k] += slot.Incoming[k];
+      slot = Sums();
     }
   }
 
@@ -259,7 +310,8 @@ void RecordFigures(const std::vector<RankWork>& work, PhaseTimer& timer)
 Image Render(Ranks& ranks, const device::Invoker& invoker, const std::vector<TetMesh>& meshes,
   const SampleLattice& lattice, const TransferFunctionTable& table, double threshold,
   const float background[4], std::vector<RankFigures>& figures, const ProgressCallback& progress,
-  double cellMemoryBytes, IntegrationMode integration, const Effects& effects, TileSizing sizing)
+  double cellMemoryBytes, IntegrationMode integration, const Effects& effects, TileSizing sizing,
+  int concurrentRanks)
 {
   // The exact mode keys its partial composites on a finer lattice (IntegrateCells.h) and
   // assesses cells on the requested one, so the hybrid threshold keeps its meaning.
@@ -268,7 +320,7 @@ Image Render(Ranks& ranks, const device::Invoker& invoker, const std::vector<Tet
   const ImageTiling equal(lattice.Width, lattice.Height, ranks.Size());
   const PixelWindow image{ 0, 0, lattice.Width, lattice.Height };
   std::vector<RankWork> work(ranks.LocalCount());
-  PhaseTimer timer(ranks, progress);
+  PhaseTimer timer(ranks, progress, concurrentRanks);
   std::vector<RankFigures>& local = timer.Figures();
 
   // 1. Assess; a threshold of 0 is chosen for this frame by the cost model (ThresholdModel.h),
@@ -292,15 +344,15 @@ Image Render(Ranks& ranks, const device::Invoker& invoker, const std::vector<Tet
     assessments.push_back(&w.Assessment);
   if (choose)
     timer.Together(F::AssessSeconds, 0.05, [&] {
-      threshold = ThresholdForFrame(ranks, equal, assessments, ThresholdCosts(), sizing);
+      threshold = ThresholdForFrame(ranks, equal, assessments, ThresholdCosts(), sizing, invoker);
     }, false);
   // The tiles, from the cells of every rank once each cell's side is known.
-  TileWork tileWork(lattice.Width, lattice.Height, ranks.Size());
+  TileWork tileWork(lattice.Width, lattice.Height, ranks.Size(), ThresholdCosts(), timer.Slots());
   const bool byWork = sizing == TileSizing::ByWork;
-  timer.ForEachRank(F::AssessSeconds, 0.05, [&](int i) {
+  timer.ForEachRank(F::AssessSeconds, 0.05, [&](int i, int slot) {
     ListCells(invoker, threshold, choose, image, work[i], local[i]);
     if (byWork)
-      tileWork.AddRows(ranks.Rank(i), work[i].Assessment);
+      tileWork.AddRows(ranks.Rank(i), work[i].Assessment, invoker, slot);
   });
   ImageTiling tiling = equal;
   if (byWork)
@@ -309,20 +361,23 @@ Image Render(Ranks& ranks, const device::Invoker& invoker, const std::vector<Tet
     // Under early ray termination, where the cells fill the view, equal tiles (TileWork.h).
     if (!effects.EarlyRayTermination || tileWork.CoveredFraction() < TileWork::FillsTheView)
     {
-      timer.ForEachRank(
-        F::AssessSeconds, 0.05, [&](int i) { tileWork.AddColumns(work[i].Assessment); });
+      timer.ForEachRank(F::AssessSeconds, 0.05,
+        [&](int i, int slot) { tileWork.AddColumns(work[i].Assessment, invoker, slot); });
       timer.Together(F::AssessSeconds, 0.05, [&] { tiling = tileWork.CutTiles(ranks); }, false);
     }
   }
   // What the exchange will move, bounded from every rank's cells, and checked against the
   // memory budget by the ranks that send it and by the one that receives it.
-  ExchangeBound bound(tiling, ranks.LocalCount());
-  timer.ForEachRank(F::AssessSeconds, 0.05, [&](int i) {
-    bound.Add(i, work[i]);
+  ExchangeBound bound(tiling, ranks.LocalCount(), timer.Slots());
+  timer.ForEachRank(F::AssessSeconds, 0.05, [&](int i, int slot) {
+    bound.Add(i, work[i], invoker, slot);
     const PixelWindow tile = tiling.Tile(ranks.Rank(i));
     local[i].Values[F::TilePixels] = tile.Empty() ? 0.0 : double(tile.Width()) * tile.Height();
   });
-  timer.Together(F::AssessSeconds, 0.05, [&] { ranks.SumOverProcesses(bound.Incoming); }, false);
+  timer.Together(F::AssessSeconds, 0.05, [&] {
+    bound.Merge();
+    ranks.SumOverProcesses(bound.Incoming);
+  }, false);
   timer.ForEachRank(F::AssessSeconds, 0.05, [&](int i) {
     const std::size_t tile = std::size_t(ranks.Rank(i));
     local[i].Values[F::EstimatedBytesSent] = bound.SentBytes(i);

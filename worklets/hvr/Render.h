@@ -63,12 +63,14 @@ double EffectiveThreshold(RenderMode mode, double threshold);
 /// planes, or exact per cell (IntegrateCells.h; the figures' Samples then count ray segments).
 /// effects: the effects the frame calls for (SampleCells.h), all off by default. sizing: the
 /// image tiles of image order are equal, or sized by the frame's estimated work (TileWork.h); the
-/// image is the same either way.
+/// image is the same either way. concurrentRanks: how many of the local ranks run at once, each
+/// on one thread (PhaseTimer.h; 1: one after another, each on every thread of invoker); the
+/// image and every count are the same either way.
 Image Render(Ranks& ranks, const device::Invoker& invoker, const std::vector<TetMesh>& meshes,
   const SampleLattice& lattice, const TransferFunctionTable& table, double threshold,
   const float background[4], std::vector<RankFigures>& figures,
   const ProgressCallback& progress = nullptr, double cellMemoryBytes = 0,
   IntegrationMode integration = IntegrationMode::Sampled, const Effects& effects = Effects(),
-  TileSizing sizing = TileSizing::ByWork);
+  TileSizing sizing = TileSizing::ByWork, int concurrentRanks = 1);
 
 } // namespace hvr

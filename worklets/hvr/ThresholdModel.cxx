@@ -12,39 +12,60 @@ namespace hvr
 
 double ThresholdForFrame(Ranks& ranks, const ImageTiling& tiling,
   const std::vector<const CellAssessment*>& assessments, const ThresholdCosts& costs,
-  TileSizing sizing)
+  TileSizing sizing, const device::Invoker& invoker)
 {
   const int J = ThresholdCandidates;
   const std::size_t tiles = std::size_t(tiling.Count());
   // small[local][j]: the object-order work of the local rank's cells whose first candidate
   // that makes them small is j; large[j][t]: the image-order work on tile t of the cells whose
   // first such candidate is j (large for every candidate below j); summed over this process.
-  std::vector<double> small(assessments.size() * J, 0.0), large(std::size_t(J + 1) * tiles, 0.0);
+  struct Sums
+  {
+    std::vector<double> Small, Large;
+  };
+  const Sums zero{
+    std::vector<double>(J, 0.0), std::vector<double>(std::size_t(J + 1) * tiles, 0.0) };
+  Sums process = zero;
+  std::vector<double> small(assessments.size() * J, 0.0);
   for (std::size_t i = 0; i < assessments.size(); ++i)
   {
     const CellAssessment& a = *assessments[i];
-    for (std::size_t c = 0; c < a.Classes.size(); ++c)
-    {
-      if (a.Classes[c] == CellClass::Culled)
-        continue;
-      const double estimate = a.Estimates[c];
-      int first = 0;
-      while (first < J && !(estimate < CandidateThreshold(first)))
-        ++first;
-      const CellFootprint& f = a.Footprints[c];
-      const double pixels = double(f.X1 - f.X0 + 1) * double(f.Y1 - f.Y0 + 1);
-      if (first < J)
-        small[i * J + first] += costs.PerSmallCell + costs.PerEstimatedSample * estimate +
-          costs.PerPartialComposite * pixels;
-      if (first == 0)
-        continue; // small at every candidate
-      // Large below candidate `first`: its share of the work on every tile it overlaps.
-      tiling.ForEachOverlap(f.X0, f.X1, f.Y0, f.Y1, [&](int t, double inside) {
-        large[std::size_t(first) * tiles + t] += costs.PerReceivedCell + costs.PerCellRecord +
-          costs.PerEstimatedSample * estimate * inside / pixels;
+    std::fill(process.Small.begin(), process.Small.end(), 0.0);
+    // Blocks larger than TileWork's: every block but the first holds a copy of the tiles' sums.
+    invoker.BlockReduce(a.Classes.size(), 4 * TileWork::BlockCells, process, zero,
+      [&](std::size_t begin, std::size_t end, Sums& sums) {
+        for (std::size_t c = begin; c < end; ++c)
+        {
+          if (a.Classes[c] == CellClass::Culled)
+            continue;
+          const double estimate = a.Estimates[c];
+          int first = 0;
+          while (first < J && !(estimate < CandidateThreshold(first)))
+            ++first;
+          const CellFootprint& f = a.Footprints[c];
+          const double pixels = double(f.X1 - f.X0 + 1) * double(f.Y1 - f.Y0 + 1);
+          if (first < J)
+            sums.Small[first] += costs.PerSmallCell + costs.PerEstimatedSample * estimate +
+              costs.PerPartialComposite * pixels;
+          if (first == 0)
+            continue; // small at every candidate
+          // Large below candidate `first`: its share of the work on every tile it overlaps.
+          double* large = &sums.Large[std::size_t(first) * tiles];
+          tiling.ForEachOverlap(f.X0, f.X1, f.Y0, f.Y1, [&](int t, double inside) {
+            large[t] += costs.PerReceivedCell + costs.PerCellRecord +
+              costs.PerEstimatedSample * estimate * inside / pixels;
+          });
+        }
+      },
+      [](Sums& sums, const Sums& block) {
+        for (std::size_t k = 0; k < sums.Small.size(); ++k)
+          sums.Small[k] += block.Small[k];
+        for (std::size_t k = 0; k < sums.Large.size(); ++k)
+          sums.Large[k] += block.Large[k];
       });
-    }
+    std::copy(process.Small.begin(), process.Small.end(), small.begin() + std::ptrdiff_t(i * J));
   }
+  std::vector<double>& large = process.Large;
   // Object order at candidate j: the cells first small at j or before (a prefix sum), the
   // slowest rank's.
   std::vector<double> objectOrder(assessments.size() * J);

@@ -25,6 +25,7 @@
 #include "AssessCells.h"
 #include "ImageTiling.h"
 #include "Ranks.h"
+#include "device/Device.h"
 
 #include <vector>
 
@@ -69,9 +70,11 @@ inline double CandidateThreshold(int j)
 
 /// Chooses the threshold for a frame: every rank passes its own assessment (assessments[local]);
 /// returns the same candidate on every rank. tiling: the equal tiles, whose overlaps price the
-/// large cells' records; sizing: whether the frame's tiles are those or sized by work.
+/// large cells' records; sizing: whether the frame's tiles are those or sized by work. Each
+/// rank's cells are priced in parallel blocks on invoker (Invoker::BlockReduce): the same choice
+/// on every device.
 double ThresholdForFrame(Ranks& ranks, const ImageTiling& tiling,
   const std::vector<const CellAssessment*>& assessments, const ThresholdCosts& costs = {},
-  TileSizing sizing = TileSizing::Equal);
+  TileSizing sizing = TileSizing::Equal, const device::Invoker& invoker = device::Invoker());
 
 } // namespace hvr

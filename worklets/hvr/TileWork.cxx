@@ -24,9 +24,16 @@ void SumUnits(Ranks& ranks, std::vector<std::int64_t>& units)
   for (std::size_t i = 0; i < units.size(); ++i)
     units[i] = std::llround(values[i]);
 }
+
+/// into[k] += from[k]: integers, so the same in any order.
+void AddUnits(std::vector<std::int64_t>& into, const std::vector<std::int64_t>& from)
+{
+  for (std::size_t k = 0; k < into.size(); ++k)
+    into[k] += from[k];
+}
 } // namespace
 
-TileWork::TileWork(int width, int height, int ranks, const ThresholdCosts& costs)
+TileWork::TileWork(int width, int height, int ranks, const ThresholdCosts& costs, int slots)
   : Width(width)
   , Height(height)
   , Size(ranks)
@@ -37,6 +44,10 @@ TileWork::TileWork(int width, int height, int ranks, const ThresholdCosts& costs
   , BandTiles(ImageTiling::BandTilesForWork(width, height, ranks))
   , TileRanks(ImageTiling::SpreadRanks(ranks))
 {
+  this->RowZero.RowSteps = this->RowSteps;
+  this->RowZero.Coverage = this->Coverage;
+  this->RowSlots.assign(std::size_t(std::max(1, slots)), this->RowZero);
+  this->ColumnSlots.resize(this->RowSlots.size());
 }
 
 double TileWork::PixelCost() const
@@ -68,9 +79,10 @@ void TileWork::CellWork(
 }
 
 template <typename Each>
-void TileWork::ForEachVisibleCell(const CellAssessment& a, Each&& each) const
+void TileWork::ForEachVisibleCell(
+  const CellAssessment& a, std::size_t begin, std::size_t end, Each&& each) const
 {
-  for (std::size_t c = 0; c < a.Classes.size(); ++c)
+  for (std::size_t c = begin; c < end; ++c)
   {
     if (a.Classes[c] == CellClass::Culled)
       continue;
@@ -80,20 +92,31 @@ void TileWork::ForEachVisibleCell(const CellAssessment& a, Each&& each) const
   }
 }
 
-void TileWork::AddRows(int rank, const CellAssessment& a)
+void TileWork::AddRows(
+  int rank, const CellAssessment& a, const device::Invoker& invoker, int slot)
 {
-  std::int64_t own = 0;
+  RowSums& into = this->RowSlots[std::size_t(slot)];
+  into.Own = 0;
   const int g = CoverageGrid;
-  this->ForEachVisibleCell(a, [&](const CellFootprint& f, double perPixel, double cellOwn) {
-    own += Units(cellOwn);
-    for (int by = f.Y0 * g / this->Height; by <= f.Y1 * g / this->Height; ++by)
-      for (int bx = f.X0 * g / this->Width; bx <= f.X1 * g / this->Width; ++bx)
-        ++this->Coverage[std::size_t(by) * g + std::size_t(bx)];
-    const std::int64_t row = Units(perPixel * double(f.X1 - f.X0 + 1));
-    this->RowSteps[f.Y0] += row;
-    this->RowSteps[f.Y1 + 1] -= row;
-  });
-  this->OwnUnits[rank] += own;
+  invoker.BlockReduce(a.Classes.size(), BlockCells, into, this->RowZero,
+    [&](std::size_t begin, std::size_t end, RowSums& sums) {
+      this->ForEachVisibleCell(
+        a, begin, end, [&](const CellFootprint& f, double perPixel, double cellOwn) {
+          sums.Own += Units(cellOwn);
+          for (int by = f.Y0 * g / this->Height; by <= f.Y1 * g / this->Height; ++by)
+            for (int bx = f.X0 * g / this->Width; bx <= f.X1 * g / this->Width; ++bx)
+              ++sums.Coverage[std::size_t(by) * g + std::size_t(bx)];
+          const std::int64_t row = Units(perPixel * double(f.X1 - f.X0 + 1));
+          sums.RowSteps[f.Y0] += row;
+          sums.RowSteps[f.Y1 + 1] -= row;
+        });
+    },
+    [](RowSums& sums, const RowSums& block) {
+      sums.Own += block.Own;
+      AddUnits(sums.RowSteps, block.RowSteps);
+      AddUnits(sums.Coverage, block.Coverage);
+    });
+  this->OwnUnits[rank] += into.Own;
 }
 
 std::vector<double> TileWork::LevelTargets(const std::vector<double>& own, double pixelWork)
@@ -122,6 +145,12 @@ std::vector<double> TileWork::LevelTargets(const std::vector<double>& own, doubl
 
 void TileWork::CutBands(Ranks& ranks)
 {
+  for (RowSums& sums : this->RowSlots)
+  {
+    AddUnits(this->RowSteps, sums.RowSteps);
+    AddUnits(this->Coverage, sums.Coverage);
+    sums = RowSums();
+  }
   std::vector<std::int64_t> units(this->RowSteps);
   units.insert(units.end(), this->OwnUnits.begin(), this->OwnUnits.end());
   units.insert(units.end(), this->Coverage.begin(), this->Coverage.end());
@@ -161,30 +190,44 @@ void TileWork::CutBands(Ranks& ranks)
       bandTargets[b] += this->Targets[this->TileRanks[t++]];
   this->RowEdges = ImageTiling::CutByWork(this->RowWork, bandTargets);
   this->ColumnSteps.assign(this->BandTiles.size() * (std::size_t(std::max(0, this->Width)) + 1), 0);
+  for (std::vector<std::int64_t>& columns : this->ColumnSlots)
+    columns = this->ColumnSteps;
 }
 
-void TileWork::AddColumns(const CellAssessment& a)
+void TileWork::AddColumns(const CellAssessment& a, const device::Invoker& invoker, int slot)
 {
   const std::size_t stride = std::size_t(this->Width) + 1;
   const int bands = int(this->BandTiles.size());
-  this->ForEachVisibleCell(a, [&](const CellFootprint& f, double perPixel, double) {
-    int b = int(std::upper_bound(this->RowEdges.begin() + 1, this->RowEdges.begin() + bands,
-              f.Y0) - this->RowEdges.begin()) - 1;
-    for (; b < bands && this->RowEdges[b] <= f.Y1; ++b)
-    {
-      const int rows =
-        std::min(f.Y1 + 1, this->RowEdges[b + 1]) - std::max(f.Y0, this->RowEdges[b]);
-      if (rows <= 0)
-        continue;
-      const std::int64_t column = Units(perPixel * double(rows));
-      this->ColumnSteps[b * stride + std::size_t(f.X0)] += column;
-      this->ColumnSteps[b * stride + std::size_t(f.X1) + 1] -= column;
-    }
-  });
+  invoker.BlockReduce(a.Classes.size(), BlockCells, this->ColumnSlots[std::size_t(slot)],
+    this->ColumnSteps,
+    [&](std::size_t begin, std::size_t end, std::vector<std::int64_t>& columnSteps) {
+      this->ForEachVisibleCell(
+        a, begin, end, [&](const CellFootprint& f, double perPixel, double) {
+          int b = int(std::upper_bound(this->RowEdges.begin() + 1,
+                    this->RowEdges.begin() + bands, f.Y0) - this->RowEdges.begin()) - 1;
+          for (; b < bands && this->RowEdges[b] <= f.Y1; ++b)
+          {
+            const int rows =
+              std::min(f.Y1 + 1, this->RowEdges[b + 1]) - std::max(f.Y0, this->RowEdges[b]);
+            if (rows <= 0)
+              continue;
+            const std::int64_t column = Units(perPixel * double(rows));
+            columnSteps[b * stride + std::size_t(f.X0)] += column;
+            columnSteps[b * stride + std::size_t(f.X1) + 1] -= column;
+          }
+        });
+    },
+    AddUnits);
 }
 
 ImageTiling TileWork::CutTiles(Ranks& ranks)
 {
+  // ColumnSteps is all 0 until here (the zero of AddColumns' blocks).
+  for (std::vector<std::int64_t>& columns : this->ColumnSlots)
+  {
+    AddUnits(this->ColumnSteps, columns);
+    std::vector<std::int64_t>().swap(columns);
+  }
   SumUnits(ranks, this->ColumnSteps);
   const std::size_t width = std::size_t(std::max(0, this->Width)), stride = width + 1;
   std::vector<int> columnEdges;

@@ -27,12 +27,15 @@
 //
 // Every rank must get the same tiling. The work is summed over the ranks in fixed-point units
 // (QuantumSeconds), as whole numbers a double holds exactly, so the sums are the same in any
-// order: for MPI ranks, one rank or N virtual ranks alike, and the cut is deterministic.
+// order: for MPI ranks, one rank or N virtual ranks alike, and the cut is deterministic. The
+// same holds within a rank, whose cells are added in parallel blocks (Invoker::BlockReduce), and
+// for virtual ranks that run at once (PhaseTimer.h), each adding into its slot's sums.
 
 #include "AssessCells.h"
 #include "ImageTiling.h"
 #include "Ranks.h"
 #include "ThresholdModel.h"
+#include "device/Device.h"
 
 #include <cstdint>
 #include <vector>
@@ -46,14 +49,21 @@ public:
   /// The fixed-point unit of the work sums, in seconds.
   static constexpr double QuantumSeconds = 1e-10;
 
-  TileWork(int width, int height, int ranks, const ThresholdCosts& costs = {});
+  /// The cells a block of the parallel steps 1 and 3 adds.
+  static constexpr std::size_t BlockCells = 16384;
 
-  /// Step 1, for every local rank: its cells, classified at the frame's threshold.
-  void AddRows(int rank, const CellAssessment& assessment);
+  /// slots: how many ranks add their cells at once (PhaseTimer::Slots).
+  TileWork(int width, int height, int ranks, const ThresholdCosts& costs = {}, int slots = 1);
+
+  /// Step 1, for every local rank: its cells, classified at the frame's threshold; slot: the
+  /// rank's slot, which no other rank uses at the same time.
+  void AddRows(int rank, const CellAssessment& assessment,
+    const device::Invoker& invoker = device::Invoker(), int slot = 0);
   /// Step 2, all ranks together: sums the rows' and the ranks' own work and cuts the bands.
   void CutBands(Ranks& ranks);
   /// Step 3, for every local rank: the same cells again, into each band's columns.
-  void AddColumns(const CellAssessment& assessment);
+  void AddColumns(const CellAssessment& assessment,
+    const device::Invoker& invoker = device::Invoker(), int slot = 0);
   /// Step 4, all ranks together: sums the columns' work and cuts each band into its tiles.
   ImageTiling CutTiles(Ranks& ranks);
 
@@ -78,9 +88,18 @@ private:
   double PixelCost() const;
   /// A visible cell's work at its tile owners, per pixel of its footprint, and at its own rank.
   void CellWork(const CellAssessment& a, std::size_t c, double& perPixel, double& own) const;
-  /// Calls each(footprint, perPixel, own) with CellWork's figures for every visible cell.
+  /// Calls each(footprint, perPixel, own) with CellWork's figures for every visible cell of
+  /// [begin, end).
   template <typename Each>
-  void ForEachVisibleCell(const CellAssessment& a, Each&& each) const;
+  void ForEachVisibleCell(
+    const CellAssessment& a, std::size_t begin, std::size_t end, Each&& each) const;
+
+  /// What step 1 adds up: a rank's own work, the rows' steps and the coverage grid.
+  struct RowSums
+  {
+    std::int64_t Own = 0;
+    std::vector<std::int64_t> RowSteps, Coverage;
+  };
 
   int Width, Height, Size;
   ThresholdCosts Costs;
@@ -88,6 +107,9 @@ private:
   std::vector<std::int64_t> OwnUnits;    ///< Size: each rank's own work
   std::vector<std::int64_t> ColumnSteps; ///< bands x (Width + 1): each band's columns, as steps
   std::vector<std::int64_t> Coverage;    ///< the coverage grid: visible cells on each block
+  RowSums RowZero;                       ///< all 0, for a block of step 1
+  std::vector<RowSums> RowSlots;         ///< step 1's sums of each slot
+  std::vector<std::vector<std::int64_t>> ColumnSlots; ///< step 3's column steps of each slot
   double Covered = 0;
   std::vector<double> Own, Targets, RowWork;
   std::vector<int> BandTiles, RowEdges, TileRanks;

@@ -3,7 +3,8 @@
 #pragma once
 
 // N ranks in one process (Ranks.h). The pipeline runs each phase for every rank, one rank after
-// another, on the real kernels; an exchange moves each rank's outbox into its destinations'
+// another or a few at once (PhaseTimer.h), on the real kernels; the collectives below run on one
+// thread, between phases; an exchange moves each rank's outbox into its destinations'
 // inboxes in memory. Every message between two different ranks is logged with its size, so a
 // network model (the scale model of hvr-scale) can price the exchange a real machine would make.
 // With N = 1 it is the one-process render: nothing crosses between ranks.

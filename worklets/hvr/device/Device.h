@@ -113,6 +113,33 @@ public:
     }
   }
 
+  /// Adds the items [0, count) into `into` in fixed blocks: worklet(begin, end, sums) adds the
+  /// items [begin, end) to sums. The first block adds to `into` itself, every other to a copy of
+  /// `zero` of its own, in parallel, and fold(into, sums) then adds those to `into` in block
+  /// order. The blocks depend on count and block only (at most MaxBlocks of them: larger blocks
+  /// past that), never on the device or its threads, so floating-point sums come out the same
+  /// bitwise on every device; a count of one block runs as one loop, with no copy.
+  static constexpr std::size_t MaxBlocks = 64;
+  template <typename Sums, typename Worklet, typename Fold>
+  void BlockReduce(std::size_t count, std::size_t block, Sums& into, const Sums& zero,
+    const Worklet& worklet, const Fold& fold) const
+  {
+    block = std::max({ block, std::size_t(1), (count + MaxBlocks - 1) / MaxBlocks });
+    const std::size_t blocks = (count + block - 1) / block;
+    if (blocks <= 1)
+    {
+      if (count > 0)
+        worklet(std::size_t(0), count, into);
+      return;
+    }
+    std::vector<Sums> partial(blocks - 1, zero);
+    (*this)(blocks, [&](std::size_t b) {
+      worklet(b * block, std::min(count, (b + 1) * block), b == 0 ? into : partial[b - 1]);
+    }, 1);
+    for (const Sums& sums : partial)
+      fold(into, sums);
+  }
+
   /// offsets[i] = sum of counts[0..i); returns the total. Count-then-fill for variable-sized
   /// output, like Viskores' ScatterCounting.
   template <typename T>
