@@ -26,6 +26,8 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <emmintrin.h>
 #include <limits>
 #include <string>
 #include <vector>
@@ -205,9 +207,9 @@ struct SampleCells
         const auto notInside = parallel & !(av > strict);
         double enter = Max4(lower), leave = Min4(upper);
         double inner0 = Max4(innerLower), inner1 = Min4(innerUpper);
-        if (outside[0] | outside[1] | outside[2] | outside[3])
+        if (Any(outside))
           enter = HUGE_VAL;
-        if (notInside[0] | notInside[1] | notInside[2] | notInside[3])
+        if (Any(notInside))
           inner0 = HUGE_VAL;
         const double b[4] = { bv[0], bv[1], bv[2], bv[3] };
         if (!(enter <= leave))
@@ -299,6 +301,17 @@ struct SampleCells
 
   /// Four doubles in one vector (GCC's vector extension, which Clang accepts too).
   using Double4 = double __attribute__((vector_size(32)));
+  using Long4 = std::int64_t __attribute__((vector_size(32)));
+  /// Is any lane of the comparison mask m set? Two SSE2 sign-bit masks (movmskpd, in both the
+  /// AVX2 and the baseline build), where testing the four lanes one by one moved each to a
+  /// general register.
+  static bool Any(const Long4& m)
+  {
+    __m128d low, high;
+    std::memcpy(&low, &m, sizeof low);
+    std::memcpy(&high, reinterpret_cast<const char*>(&m) + sizeof low, sizeof high);
+    return (_mm_movemask_pd(low) | _mm_movemask_pd(high)) != 0;
+  }
   static double Max4(const Double4& v)
   {
     const double p = v[0] > v[1] ? v[0] : v[1], q = v[2] > v[3] ? v[2] : v[3];
@@ -397,9 +410,9 @@ struct SampleCells
       std::fabs(sb[3]) };
     const Double4 tol = 1e-9 * ((1.0 + absA) + absSb);
     const auto out = lambda < -tol, near = lambda <= tol;
-    if (out[0] | out[1] | out[2] | out[3])
+    if (Any(out))
       return false;
-    if (!(near[0] | near[1] | near[2] | near[3]))
+    if (!Any(near))
       return true;
     const double a[4] = { av[0], av[1], av[2], av[3] };
     const double b[4] = { bv[0], bv[1], bv[2], bv[3] };
