@@ -183,128 +183,115 @@ struct SampleCells
         RowSpan(hull, y, rx0, rx1);
       const double sy = ((y + 0.5) * l.TwoOverHeight - 1.0) * l.TanHalfHeight;
       const Double4 rowB = gForward + sy * gUp;
-      // The row in chunks of up to RowChunk pixels: first every pixel's ray bounds and
-      // candidate range, a loop with no branch on the data (so that the divisions and
-      // reductions of consecutive pixels overlap), then the samples of each pixel, the loop
-      // whose branches depend on the data.
-      for (int cx0 = rx0; cx0 <= rx1; cx0 += RowChunk)
+      for (int x = rx0; x <= rx1; ++x)
       {
-        const int cx1 = std::min(rx1, cx0 + RowChunk - 1);
-        RayBounds bounds[RowChunk];
-        for (int x = cx0; x <= cx1; ++x)
-        {
-          const double sx = ((x + 0.5) * l.TwoOverWidth - 1.0) * l.TanHalfWidth;
-          // [enter, leave]: where every l_i >= -tolerance, the candidates. [inner0, inner1]:
-          // where every l_i exceeds the largest tolerance Owns could use on this ray, so a
-          // sample strictly inside needs no test (Owns would say yes without its exact path).
-          // l_i(s) >= t bounds s from below where b_i > 0, from above where b_i < 0; where
-          // b_i = 0 the ray is parallel to the face, and outside it when a_i < -tolerance.
-          const Double4 bv = rowB + sx * gRight;
-          const Double4 absFarB = { std::fabs(farthest * bv[0]), std::fabs(farthest * bv[1]),
-            std::fabs(farthest * bv[2]), std::fabs(farthest * bv[3]) };
-          const Double4 strict = 1e-9 * ((one + absA) + absFarB);
-          const Double4 r = one / bv;
-          const Double4 from = -(av + tolerance) * r, innerFrom = (strict - av) * r;
-          const auto rising = bv > 0.0, falling = bv < 0.0;
-          const auto parallel = bv == 0.0;
-          const Double4 lower = rising ? from : -huge;
-          const Double4 upper = falling ? from : huge;
-          const Double4 innerLower = rising ? innerFrom : -huge;
-          const Double4 innerUpper = falling ? innerFrom : huge;
-          const auto outside = parallel & (av < -tolerance);
-          const auto notInside = parallel & !(av > strict);
-          const double enter = Any(outside) ? HUGE_VAL : Max4(lower);
-          const double leave = Min4(upper);
-          int k0, k1;
-          l.DepthIndexRange(enter, leave, k0, k1);
-          const bool none = !(enter <= leave) || k0 > k1 + 1;
-          // One more candidate at each end against rounding in the index arithmetic; Owns
-          // decides.
-          k0 = std::max(k0 - 1, 0);
-          k1 = std::min(k1 + 1, l.LastSample(std::size_t(y) * std::size_t(l.Width) + x));
-          // Early ray termination: nothing from the pixel's stop on.
-          const int local = (y - this->Tile.Y0) * tileWidth + (x - this->Tile.X0);
-          if (this->Stops)
-            k1 = std::min(k1, this->Stops[local] - 1);
-          RayBounds& p = bounds[x - cx0];
-          p.B = bv;
-          p.Inner0 = Any(notInside) ? HUGE_VAL : Max4(innerLower);
-          p.Inner1 = Min4(innerUpper);
-          p.First = none ? 1 : k0;
-          p.Last = none ? 0 : k1;
-        }
-        for (int x = cx0; x <= cx1; ++x)
-        {
-          const RayBounds& p = bounds[x - cx0];
-          const int k0 = p.First, k1 = p.Last;
-          if (k1 < k0)
-            continue;
-          const Double4 bv = p.B;
-          const double inner0 = p.Inner0, inner1 = p.Inner1;
-          const double fb = bv[0] * f[0] + bv[1] * f[1] + bv[2] * f[2] + bv[3] * f[3];
-          const int local = (y - this->Tile.Y0) * tileWidth + (x - this->Tile.X0);
-          float* column = &this->Buffer.Values[std::size_t(local) * spr];
-          std::int32_t* pair =
-            Shade ? &this->Buffer.ShadingIndex[std::size_t(local) * spr] : nullptr;
-          const std::int32_t recordIndex = Shade ? std::int32_t(this->Buffer.Records.size()) : 0;
-          int first = std::numeric_limits<int>::max(), last = -1;
-          // A candidate near a face: Owns decides.
-          auto test = [&](int k) {
-            if (this->Owns(v, av, bv, absA, l.Depth(k), x, y))
-            {
-              if (Interpolate)
-                column[k] = float(fa + l.Depth(k) * fb);
-              if (Shade)
-                pair[k] = recordIndex;
-              first = std::min(first, k);
-              last = k;
-              ++written;
-            }
-          };
-          int k = k0;
-          for (; k <= k1 && !(l.Depth(k) > inner0); ++k)
-            test(k);
-          // The samples strictly inside: a prefix of [middle, k1] (depth grows with k), found
-          // from the index arithmetic and settled with the same test the loop would make, then
-          // filled by a loop without a test, which the compiler vectorises.
-          const int middle = k;
-          int stop = k1 + 1;
-          if (inner1 < HUGE_VAL)
+        const double sx = ((x + 0.5) * l.TwoOverWidth - 1.0) * l.TanHalfWidth;
+        // [enter, leave]: where every l_i >= -tolerance, the candidates. [inner0, inner1]: where
+        // every l_i exceeds the largest tolerance Owns could use on this ray, so a sample
+        // strictly inside needs no test (Owns would say yes without its exact path).
+        // l_i(s) >= t bounds s from below where b_i > 0, from above where b_i < 0; where b_i = 0
+        // the ray is parallel to the face, and outside it when a_i < -tolerance.
+        const Double4 bv = rowB + sx * gRight;
+        const Double4 absFarB = { std::fabs(farthest * bv[0]), std::fabs(farthest * bv[1]),
+          std::fabs(farthest * bv[2]), std::fabs(farthest * bv[3]) };
+        const Double4 strict = 1e-9 * ((one + absA) + absFarB);
+        const Double4 r = one / bv;
+        const Double4 from = -(av + tolerance) * r, innerFrom = (strict - av) * r;
+        const auto rising = bv > 0.0, falling = bv < 0.0;
+        const auto parallel = bv == 0.0;
+        const Double4 lower = rising ? from : -huge;
+        const Double4 upper = falling ? from : huge;
+        const Double4 innerLower = rising ? innerFrom : -huge;
+        const Double4 innerUpper = falling ? innerFrom : huge;
+        const auto outside = parallel & (av < -tolerance);
+        const auto notInside = parallel & !(av > strict);
+        double enter = Max4(lower), leave = Min4(upper);
+        double inner0 = Max4(innerLower), inner1 = Min4(innerUpper);
+        if (Any(outside))
+          enter = HUGE_VAL;
+        if (Any(notInside))
+          inner0 = HUGE_VAL;
+        const double b[4] = { bv[0], bv[1], bv[2], bv[3] };
+        if (!(enter <= leave))
+          continue;
+        int k0, k1;
+        l.DepthIndexRange(enter, leave, k0, k1);
+        if (k0 > k1 + 1)
+          continue;
+        // One more candidate at each end against rounding in the index arithmetic; Owns decides.
+        k0 = std::max(k0 - 1, 0);
+        k1 = std::min(k1 + 1, l.LastSample(std::size_t(y) * std::size_t(l.Width) + x));
+        const double fb = b[0] * f[0] + b[1] * f[1] + b[2] * f[2] + b[3] * f[3];
+        const int local = (y - this->Tile.Y0) * tileWidth + (x - this->Tile.X0);
+        // Early ray termination: nothing from the pixel's stop on.
+        if (this->Stops && this->Stops[local] <= k1)
+          k1 = this->Stops[local] - 1;
+        float* column = &this->Buffer.Values[std::size_t(local) * spr];
+        std::int32_t* pair =
+          Shade ? &this->Buffer.ShadingIndex[std::size_t(local) * spr] : nullptr;
+        const std::int32_t recordIndex = Shade ? std::int32_t(this->Buffer.Records.size()) : 0;
+        int first = std::numeric_limits<int>::max(), last = -1;
+        int k = k0;
+        for (; k <= k1 && !(l.Depth(k) > inner0); ++k)
+          if (this->Owns(v, av, bv, absA, l.Depth(k), x, y))
           {
-            int from, to;
-            l.DepthIndexRange(-HUGE_VAL, inner1, from, to);
-            stop = to + 1 < middle ? middle : (to + 1 > k1 + 1 ? k1 + 1 : to + 1);
-            while (stop > middle && !(l.Depth(stop - 1) < inner1))
-              --stop;
-            while (stop <= k1 && l.Depth(stop) < inner1)
-              ++stop;
-          }
-          const double near = l.Near, step = l.Step;
-          if (Interpolate)
-            for (; k < stop; ++k)
-              column[k] = float(fa + (near + (k + 0.5) * step) * fb);
-          else
-            k = stop > k ? stop : k;
-          if (Shade)
-            for (int j = middle; j < k; ++j)
-              pair[j] = recordIndex;
-          if (k > middle)
-          {
-            first = std::min(first, middle);
-            last = k - 1;
-            written += std::uint64_t(k - middle);
-          }
-          for (; k <= k1; ++k)
-            test(k);
-          if (last >= 0)
-          {
-            this->Buffer.First[local] = std::min(this->Buffer.First[local], first);
-            this->Buffer.Last[local] = std::max(this->Buffer.Last[local], last);
+            if (Interpolate)
+              column[k] = float(fa + l.Depth(k) * fb);
             if (Shade)
-            {
-              record.Local = local;
-              this->Buffer.Records.push_back(record);
-            }
+              pair[k] = recordIndex;
+            first = std::min(first, k);
+            last = k;
+            ++written;
+          }
+        // The samples strictly inside: a prefix of [middle, k1] (depth grows with k), found
+        // from the index arithmetic and settled with the same test the loop would make, then
+        // filled by a loop without a test, which the compiler vectorises.
+        const int middle = k;
+        int stop = k1 + 1;
+        if (inner1 < HUGE_VAL)
+        {
+          int from, to;
+          l.DepthIndexRange(-HUGE_VAL, inner1, from, to);
+          stop = to + 1 < middle ? middle : (to + 1 > k1 + 1 ? k1 + 1 : to + 1);
+          while (stop > middle && !(l.Depth(stop - 1) < inner1))
+            --stop;
+          while (stop <= k1 && l.Depth(stop) < inner1)
+            ++stop;
+        }
+        const double near = l.Near, step = l.Step;
+        if (Interpolate)
+          for (; k < stop; ++k)
+            column[k] = float(fa + (near + (k + 0.5) * step) * fb);
+        else
+          k = stop > k ? stop : k;
+        if (Shade)
+          for (int j = middle; j < k; ++j)
+            pair[j] = recordIndex;
+        if (k > middle)
+        {
+          first = std::min(first, middle);
+          last = k - 1;
+          written += std::uint64_t(k - middle);
+        }
+        for (; k <= k1; ++k)
+          if (this->Owns(v, av, bv, absA, l.Depth(k), x, y))
+          {
+            if (Interpolate)
+              column[k] = float(fa + l.Depth(k) * fb);
+            if (Shade)
+              pair[k] = recordIndex;
+            first = std::min(first, k);
+            last = k;
+            ++written;
+          }
+        if (last >= 0)
+        {
+          this->Buffer.First[local] = std::min(this->Buffer.First[local], first);
+          this->Buffer.Last[local] = std::max(this->Buffer.Last[local], last);
+          if (Shade)
+          {
+            record.Local = local;
+            this->Buffer.Records.push_back(record);
           }
         }
       }
@@ -314,16 +301,6 @@ struct SampleCells
 
   /// Four doubles in one vector (GCC's vector extension, which Clang accepts too).
   using Double4 = double __attribute__((vector_size(32)));
-
-  /// Sample's pixels a row at a time: each pixel's b_i, the bounds of the strict interior and
-  /// the candidate range [First, Last] (empty when First > Last).
-  struct RayBounds
-  {
-    Double4 B;
-    double Inner0, Inner1;
-    int First, Last;
-  };
-  static constexpr int RowChunk = 16;
   using Long4 = std::int64_t __attribute__((vector_size(32)));
   /// Is any lane of the comparison mask m set? Two SSE2 sign-bit masks (movmskpd, in both the
   /// AVX2 and the baseline build), where testing the four lanes one by one moved each to a
