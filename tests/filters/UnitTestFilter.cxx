@@ -420,5 +420,6 @@ TEST(BadInput, ErrorsNameTheProblem)
   vtkNew<vtkImageData> flat;
   flat->SetDimensions(4, 4, 1);
   flat->AllocateScalars(VTK_FLOAT, 1);
-  EXPECT_TRUE(has(errorOf(flat), "not 3-D"));
+  flat->GetPointData()->GetScalars()->Fill(0.5); // allocated, not set: it might hold NaN
+  EXPECT_TRUE(has(errorOf(flat), "not 3-D")) << errorOf(flat);
 }
