@@ -59,7 +59,7 @@ def main():
                        args.pvpython, "snippet.py"]
             done = subprocess.run(command, cwd=work, stdout=subprocess.PIPE,
                                   stderr=subprocess.STDOUT, text=True, timeout=300)
-            if done.returncode == 0 or "bad X server connection" not in done.stdout:
+            if done.returncode == 0 or hvrtest.XVFB_REFUSED not in done.stdout:
                 break
             print("snippet %d: the X server refused the connection; trying once more" % i,
                   flush=True)

@@ -75,9 +75,23 @@ def _execute(command, env, timeout, must_fail):
             e.stdout or ""))
 
 
+# What pvpython and pvbatch print when the fresh Xvfb that xvfb-run started refuses them. It
+# happens now and then on a loaded machine, on display numbers never used before; why is not
+# known yet.
+XVFB_REFUSED = "bad X server connection"
+
+
 def run(command, env, timeout=300):
-    """Runs command; on a non-zero exit or a timeout, fails with its output."""
+    """Runs command; on a non-zero exit or a timeout, fails with its output. A command under
+    xvfb-run (under_xvfb) whose X server refused it (XVFB_REFUSED) runs once more, on a new
+    display: any other failure, or that one twice, fails."""
     done = _execute(command, env, timeout, must_fail=False)
+    if (done.returncode != 0 and XVFB_REFUSED in done.stdout and len(command) > 2
+            and os.path.basename(command[0]) == "xvfb-run" and command[1] == "-n"):
+        print("the X server refused the connection; once more on a new display. The first "
+              "try's output:\n" + done.stdout, flush=True)
+        command = command[:2] + [str(free_display())] + command[3:]
+        done = _execute(command, env, timeout, must_fail=False)
     if done.returncode != 0:
         raise AssertionError("exit %d: %s\n%s" % (done.returncode, " ".join(command),
                                                   done.stdout))
