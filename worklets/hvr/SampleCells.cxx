@@ -589,43 +589,19 @@ std::vector<PartialComposite> SampleCellsInWindow(const device::Invoker& invoker
   const float* nearestDepth = nearestDepths ? nearestDepths : nearest.data();
   const double orderingSeconds = Seconds(ordering, Clock::now());
   const std::vector<std::uint32_t>& binned = effects.EarlyRayTermination ? ordered : cells;
-  // Each tile's cells, in their order above: a counting sort. Each block of cells counts its
-  // cell-tile pairs by tile, a scan gives each block its first slot in every tile (after the
-  // earlier blocks'), and the blocks fill their slots in parallel. At most 64 blocks, so the
-  // counts take at most 64 words a tile.
-  const std::size_t n = binned.size();
-  const std::size_t block = std::max<std::size_t>(std::size_t(1) << 14, (n + 63) / 64);
-  const std::size_t blocks = (n + block - 1) / block;
-  std::vector<std::size_t> slots(blocks * tiles, 0);
-  auto forEachPair = [&](std::size_t b, auto&& pair) {
-    for (std::size_t i = b * block; i < std::min(n, (b + 1) * block); ++i)
-    {
+  // Each tile's cells, in their order above: a counting sort in parallel blocks.
+  std::vector<std::uint32_t> cellOfPair;
+  const std::vector<std::size_t> tileStart = invoker.ScatterByBucket(binned.size(), tiles,
+    std::size_t(1) << 14,
+    [&](std::size_t i, auto&& to) {
       int tx0, tx1, ty0, ty1;
       tileRange(footprints[binned[i]], tx0, tx1, ty0, ty1);
       for (int ty = ty0; ty <= ty1; ++ty)
         for (int tx = tx0; tx <= tx1; ++tx)
-          pair(std::size_t(ty) * std::size_t(tilesX) + std::size_t(tx), binned[i]);
-    }
-  };
-  invoker(blocks, [&](std::size_t b) {
-    std::size_t* count = &slots[b * tiles];
-    forEachPair(b, [&](std::size_t t, std::uint32_t) { ++count[t]; });
-  }, 1);
-  std::vector<std::size_t> tileStart(tiles + 1);
-  std::size_t pairs = 0;
-  for (std::size_t t = 0; t < tiles; ++t)
-  {
-    tileStart[t] = pairs;
-    for (std::size_t b = 0; b < blocks; ++b)
-      pairs += std::exchange(slots[b * tiles + t], pairs);
-  }
-  tileStart[tiles] = pairs;
-  std::vector<std::uint32_t> cellOfPair(pairs);
-  invoker(blocks, [&](std::size_t b) {
-    std::size_t* next = &slots[b * tiles];
-    forEachPair(b, [&](std::size_t t, std::uint32_t cell) { cellOfPair[next[t]++] = cell; });
-  }, 1);
-  std::vector<std::size_t>().swap(slots);
+          to(std::size_t(ty) * std::size_t(tilesX) + std::size_t(tx));
+    },
+    [&](std::size_t pairs) { cellOfPair.resize(pairs); },
+    [&](std::size_t i, std::size_t slot) { cellOfPair[slot] = binned[i]; });
 
   // The tiles some cell overlaps; a rank with few cells has few, in an image of thousands.
   std::vector<std::uint32_t> occupied;

@@ -157,11 +157,46 @@ public:
     return total;
   }
 
+  /// A stable counting sort of the items [0, count) into buckets, in at most MaxBlocks fixed
+  /// blocks of at least `block` items: bucketsOf(i, to) calls to(k) for each bucket k item i goes
+  /// to, allocate(total) is told how many copies there are in all, and put(i, slot) copies item i
+  /// to slot. Each block counts its items by bucket, a scan gives each block its first slot in
+  /// every bucket (after every earlier block's), and the blocks put their items in parallel:
+  /// each bucket holds its items in index order, on every device. Returns each bucket's first
+  /// slot, and the total last (buckets + 1 entries).
+  template <typename BucketsOf, typename Allocate, typename Put>
+  std::vector<std::size_t> ScatterByBucket(std::size_t count, std::size_t buckets,
+    std::size_t block, const BucketsOf& bucketsOf, const Allocate& allocate, const Put& put) const
+  {
+    block = std::max({ block, std::size_t(1), (count + MaxBlocks - 1) / MaxBlocks });
+    const std::size_t blocks = (count + block - 1) / block;
+    // slots[buckets b + k]: block b's count of bucket k, then the next slot of its items there.
+    std::vector<std::size_t> slots(blocks * buckets, 0), start(buckets + 1);
+    (*this)(blocks, [&](std::size_t b) {
+      std::size_t* counts = &slots[b * buckets];
+      for (std::size_t i = b * block; i < std::min(count, (b + 1) * block); ++i)
+        bucketsOf(i, [counts](std::size_t k) { ++counts[k]; });
+    }, 1);
+    std::size_t total = 0;
+    for (std::size_t k = 0; k < buckets; ++k)
+    {
+      start[k] = total;
+      for (std::size_t b = 0; b < blocks; ++b)
+        total += std::exchange(slots[b * buckets + k], total);
+    }
+    start[buckets] = total;
+    allocate(total);
+    (*this)(blocks, [&](std::size_t b) {
+      std::size_t* next = &slots[b * buckets];
+      for (std::size_t i = b * block; i < std::min(count, (b + 1) * block); ++i)
+        bucketsOf(i, [&](std::size_t k) { put(i, next[k]++); });
+    }, 1);
+    return start;
+  }
+
   /// Stable sort of values by unsigned integer keys (LSD radix sort, 8 bits a pass, skipping
-  /// passes above the largest key). keys and values are permuted together. The keys are cut into
-  /// blocks that count their digits and scatter them in parallel, each block to its own slots
-  /// (after every earlier block's elements of the same digit): a stable sort has one result, so
-  /// it is the same on every device and thread count.
+  /// passes above the largest key), each pass a ScatterByBucket on 256 digits. keys and values
+  /// are permuted together; a stable sort has one result, the same on every device.
   template <typename Key, typename Value>
   void SortByKey(std::vector<Key>& keys, std::vector<Value>& values) const
   {
@@ -172,60 +207,26 @@ public:
       return;
     }
     constexpr std::size_t block = std::size_t(1) << 16;
-    const std::size_t blocks = (n + block - 1) / block;
-    auto range = [&](std::size_t b, std::size_t& begin, std::size_t& end) {
-      begin = b * block;
-      end = std::min(n, begin + block);
-    };
-    std::vector<Key> largestOf(blocks, 0);
-    (*this)(blocks, [&](std::size_t b) {
-      std::size_t begin, end;
-      range(b, begin, end);
-      Key largest = 0;
-      for (std::size_t i = begin; i < end; ++i)
-      {
-        largest = std::max(largest, keys[i]);
-      }
-      largestOf[b] = largest;
-    }, 1);
-    const Key largest = *std::max_element(largestOf.begin(), largestOf.end());
+    Key largest = 0;
+    this->BlockReduce(n, block, largest, Key(0),
+      [&](std::size_t begin, std::size_t end, Key& most) {
+        for (std::size_t i = begin; i < end; ++i)
+        {
+          most = std::max(most, keys[i]);
+        }
+      },
+      [](Key& into, Key most) { into = std::max(into, most); });
     std::vector<Key> keysOut(n);
     std::vector<Value> valuesOut(n);
-    // slots[256 b + d]: block b's count of digit d, then the first slot of its elements of d.
-    std::vector<std::size_t> slots(256 * blocks);
     for (unsigned shift = 0; shift < 8 * sizeof(Key) && (largest >> shift) != 0; shift += 8)
     {
-      (*this)(blocks, [&](std::size_t b) {
-        std::size_t begin, end;
-        range(b, begin, end);
-        std::size_t* count = &slots[256 * b];
-        std::fill(count, count + 256, std::size_t(0));
-        for (std::size_t i = begin; i < end; ++i)
-        {
-          ++count[(keys[i] >> shift) & 0xFF];
-        }
-      }, 1);
-      std::size_t total = 0;
-      for (int d = 0; d < 256; ++d)
-      {
-        for (std::size_t b = 0; b < blocks; ++b)
-        {
-          const std::size_t count = slots[256 * b + d];
-          slots[256 * b + d] = total;
-          total += count;
-        }
-      }
-      (*this)(blocks, [&](std::size_t b) {
-        std::size_t begin, end;
-        range(b, begin, end);
-        std::size_t* slot = &slots[256 * b];
-        for (std::size_t i = begin; i < end; ++i)
-        {
-          const std::size_t to = slot[(keys[i] >> shift) & 0xFF]++;
-          keysOut[to] = keys[i];
-          valuesOut[to] = values[i];
-        }
-      }, 1);
+      this->ScatterByBucket(n, 256, block,
+        [&](std::size_t i, auto&& to) { to(std::size_t((keys[i] >> shift) & 0xFF)); },
+        [](std::size_t) {},
+        [&](std::size_t i, std::size_t slot) {
+          keysOut[slot] = keys[i];
+          valuesOut[slot] = values[i];
+        });
       keys.swap(keysOut);
       values.swap(valuesOut);
     }
