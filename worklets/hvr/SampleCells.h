@@ -160,6 +160,12 @@ struct SampleCells
     const Double4 one = { 1.0, 1.0, 1.0, 1.0 };
     const Double4 tolerance = 1e-9 * (one + absA);
     const Double4 huge = { HUGE_VAL, HUGE_VAL, HUGE_VAL, HUGE_VAL };
+    // What the bounds of every pixel share: 1 + |a_i|, -(a_i + tolerance_i) (the numerator of
+    // the loose bound) and which faces a parallel ray would lie outside of.
+    const Double4 onePlusAbsA = one + absA;
+    const Double4 entering = -(av + tolerance);
+    const auto outsideIfParallel = av < -tolerance;
+    const double near = l.Near, step = l.Step;
     // The value at the eye, the same for every pixel's ray.
     const double fa = a[0] * f[0] + a[1] * f[1] + a[2] * f[2] + a[3] * f[3];
     // The projected vertices, to clip each row of the footprint to the cell's silhouette
@@ -194,23 +200,23 @@ struct SampleCells
         const Double4 bv = rowB + sx * gRight;
         const Double4 absFarB = { std::fabs(farthest * bv[0]), std::fabs(farthest * bv[1]),
           std::fabs(farthest * bv[2]), std::fabs(farthest * bv[3]) };
-        const Double4 strict = 1e-9 * ((one + absA) + absFarB);
+        const Double4 strict = 1e-9 * (onePlusAbsA + absFarB);
         const Double4 r = one / bv;
-        const Double4 from = -(av + tolerance) * r, innerFrom = (strict - av) * r;
+        const Double4 from = entering * r, innerFrom = (strict - av) * r;
         const auto rising = bv > 0.0, falling = bv < 0.0;
+        double enter = Max4(rising ? from : -huge), leave = Min4(falling ? from : huge);
+        double inner0 = Max4(rising ? innerFrom : -huge);
+        const double inner1 = Min4(falling ? innerFrom : huge);
+        // A ray parallel to a face (b_i exactly 0) is outside it where a_i < -tolerance_i, and
+        // not strictly inside it where a_i <= strict_i: rare, so tested once for all faces.
         const auto parallel = bv == 0.0;
-        const Double4 lower = rising ? from : -huge;
-        const Double4 upper = falling ? from : huge;
-        const Double4 innerLower = rising ? innerFrom : -huge;
-        const Double4 innerUpper = falling ? innerFrom : huge;
-        const auto outside = parallel & (av < -tolerance);
-        const auto notInside = parallel & !(av > strict);
-        double enter = Max4(lower), leave = Min4(upper);
-        double inner0 = Max4(innerLower), inner1 = Min4(innerUpper);
-        if (Any(outside))
-          enter = HUGE_VAL;
-        if (Any(notInside))
-          inner0 = HUGE_VAL;
+        if (Any(parallel))
+        {
+          if (Any(parallel & outsideIfParallel))
+            enter = HUGE_VAL;
+          if (Any(parallel & !(av > strict)))
+            inner0 = HUGE_VAL;
+        }
         const double b[4] = { bv[0], bv[1], bv[2], bv[3] };
         if (!(enter <= leave))
           continue;
@@ -245,7 +251,8 @@ struct SampleCells
           }
         // The samples strictly inside: a prefix of [middle, k1] (depth grows with k), found
         // from the index arithmetic and settled with the same test the loop would make, then
-        // filled by a loop without a test, which the compiler vectorises.
+        // filled without a test: up to 8 by one masked vector write (FillShort), more by a
+        // loop the compiler vectorises.
         const int middle = k;
         int stop = k1 + 1;
         if (inner1 < HUGE_VAL)
@@ -258,12 +265,12 @@ struct SampleCells
           while (stop <= k1 && l.Depth(stop) < inner1)
             ++stop;
         }
-        const double near = l.Near, step = l.Step;
-        if (Interpolate)
-          for (; k < stop; ++k)
-            column[k] = float(fa + (near + (k + 0.5) * step) * fb);
-        else
-          k = stop > k ? stop : k;
+        if (Interpolate && stop - k <= 8 && k + 8 <= spr)
+          FillShort(column, k, stop - k, fa, fb, near, step);
+        else if (Interpolate)
+          for (int j = k; j < stop; ++j)
+            column[j] = float(fa + (near + (j + 0.5) * step) * fb);
+        k = stop > k ? stop : k;
         if (Shade)
           for (int j = middle; j < k; ++j)
             pair[j] = recordIndex;
@@ -284,15 +291,13 @@ struct SampleCells
             last = k;
             ++written;
           }
-        if (last >= 0)
+        // With no sample, first and last leave First and Last as they are: no branch on it.
+        this->Buffer.First[local] = std::min(this->Buffer.First[local], first);
+        this->Buffer.Last[local] = std::max(this->Buffer.Last[local], last);
+        if (Shade && last >= 0)
         {
-          this->Buffer.First[local] = std::min(this->Buffer.First[local], first);
-          this->Buffer.Last[local] = std::max(this->Buffer.Last[local], last);
-          if (Shade)
-          {
-            record.Local = local;
-            this->Buffer.Records.push_back(record);
-          }
+          record.Local = local;
+          this->Buffer.Records.push_back(record);
         }
       }
     }
@@ -302,6 +307,30 @@ struct SampleCells
   /// Four doubles in one vector (GCC's vector extension, which Clang accepts too).
   using Double4 = double __attribute__((vector_size(32)));
   using Long4 = std::int64_t __attribute__((vector_size(32)));
+  using Float8 = float __attribute__((vector_size(32)));
+  using Int8 = std::int32_t __attribute__((vector_size(32)));
+
+  /// column[k + j] = float(fa + (near + (k + j + 0.5) step) fb) for 0 <= j < n (n <= 8, k + 8
+  /// within the column): the fill loop's numbers (k + j + 0.5 is exact either way), written
+  /// through a mask with one read and one write of 8 floats and no branch on n, where the loop's
+  /// exit after a handful of samples was mispredicted pixel after pixel.
+  static void FillShort(
+    float* column, int k, int n, double fa, double fb, double near, double step)
+  {
+    const double base = double(k);
+    const Double4 low = (base + Double4{ 0.5, 1.5, 2.5, 3.5 }) * step + near;
+    const Double4 high = (base + Double4{ 4.5, 5.5, 6.5, 7.5 }) * step + near;
+    using Float4 = float __attribute__((vector_size(16)));
+    const Float4 lowValues = __builtin_convertvector(fa + low * fb, Float4);
+    const Float4 highValues = __builtin_convertvector(fa + high * fb, Float4);
+    const Float8 values = __builtin_shufflevector(lowValues, highValues, 0, 1, 2, 3, 4, 5, 6, 7);
+    Float8 old;
+    std::memcpy(&old, column + k, sizeof old);
+    const Int8 lanes = { 0, 1, 2, 3, 4, 5, 6, 7 };
+    const Float8 merged = lanes < n ? values : old;
+    std::memcpy(column + k, &merged, sizeof merged);
+  }
+
   /// Is any lane of the comparison mask m set? Two SSE2 sign-bit masks (movmskpd, in both the
   /// AVX2 and the baseline build), where testing the four lanes one by one moved each to a
   /// general register.
