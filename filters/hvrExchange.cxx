@@ -71,8 +71,8 @@ DirectSend::DirectSend(vtkMultiProcessController* controller)
   this->Communicator = mpi->GetMPIComm()->GetHandle();
 }
 
-std::vector<std::vector<unsigned char>> DirectSend::Exchange(const std::vector<Outbox>& outboxes,
-  std::size_t itemBytes, std::vector<ExchangeCounters>& counters)
+void DirectSend::Exchange(const std::vector<Outbox>& outboxes, std::size_t itemBytes,
+  std::vector<ExchangeCounters>& counters, const Inbox& inbox)
 {
   const int size = this->Ranks, rank = this->LocalRank;
   const std::vector<std::uint64_t> counts(outboxes[0].Counts, outboxes[0].Counts + size);
@@ -87,11 +87,10 @@ std::vector<std::vector<unsigned char>> DirectSend::Exchange(const std::vector<O
   const std::uint64_t receivedItems = serial.ExclusiveScan(incoming, inOffsets);
   c.Received += receivedItems;
 
-  std::vector<std::vector<unsigned char>> received(1);
   // Every receiver allocates before any message moves, so one that cannot leaves no sender
   // waiting.
-  AgreeOnAllocation(*this, [&] { received[0].resize(receivedItems * itemBytes); });
-  unsigned char* in = received[0].data();
+  unsigned char* in = nullptr;
+  AgreeOnAllocation(*this, [&] { in = inbox(0, receivedItems); });
   const unsigned char* out = outboxes[0].Items;
   if (counts[rank] > 0)
     std::memcpy(in + inOffsets[rank] * itemBytes, out + offsets[rank] * itemBytes,
@@ -119,7 +118,6 @@ std::vector<std::vector<unsigned char>> DirectSend::Exchange(const std::vector<O
   const int status = MPI_Waitall(int(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
   MPI_Type_free(&item);
   Check(status, "MPI_Waitall");
-  return received;
 }
 
 std::vector<float> DirectSend::GatherTiles(

@@ -31,8 +31,8 @@ public:
   int LocalCount() const override { return 1; }
   int Rank(int) const override { return this->LocalRank; }
 
-  std::vector<std::vector<unsigned char>> Exchange(const std::vector<Outbox>& outboxes,
-    std::size_t itemBytes, std::vector<ExchangeCounters>& counters) override;
+  void Exchange(const std::vector<Outbox>& outboxes, std::size_t itemBytes,
+    std::vector<ExchangeCounters>& counters, const Inbox& inbox) override;
   std::vector<float> GatherTiles(const std::vector<std::vector<float>>& tiles,
     const std::vector<std::uint64_t>& lengths) override;
   void AllReduce(std::vector<double>& values, std::size_t n, Reduction reduction) override;

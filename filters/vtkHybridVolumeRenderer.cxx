@@ -15,6 +15,7 @@
 
 #include <vtkCamera.h>
 #include <vtkColorTransferFunction.h>
+#include <vtkCompositeDataIterator.h>
 #include <vtkCompositeDataSet.h>
 #include <vtkDataObject.h>
 #include <vtkDataSet.h>
@@ -29,6 +30,7 @@
 #include <vtkObjectFactory.h>
 #include <vtkPiecewiseFunction.h>
 #include <vtkPointData.h>
+#include <vtkSmartPointer.h>
 #include <vtkStreamingDemandDrivenPipeline.h>
 #include <vtkUnsignedCharArray.h>
 
@@ -76,9 +78,63 @@ struct LocalMeshes
   hvr::TetMeshData Own;                     ///< this rank's share, or the whole for virtual ranks
   std::unique_ptr<hvr::RankMeshes> Virtual; ///< the virtual ranks' cut of Own
   std::vector<hvr::TetMesh> Views;
+  bool Validated = false; ///< Own has been validated (and so has every view of it)
 };
 
+/// The latest modification time of data and, for a composite, of each of its leaves.
+vtkMTimeType InputTime(vtkDataObject* data)
+{
+  vtkMTimeType time = data ? data->GetMTime() : 0;
+  if (auto* composite = vtkCompositeDataSet::SafeDownCast(data))
+  {
+    vtkSmartPointer<vtkCompositeDataIterator> leaf;
+    leaf.TakeReference(composite->NewIterator());
+    for (leaf->InitTraversal(); !leaf->IsDoneWithTraversal(); leaf->GoToNextItem())
+      time = std::max(time, leaf->GetCurrentDataObject()->GetMTime());
+  }
+  return time;
+}
+
 } // namespace
+
+/// The tetrahedra of the latest render, validated, with each local rank's bounds and scalar
+/// range, kept for the next render of the same input. Converting an input costs as much as many
+/// frames (62 M tetrahedra: about 25 s on one thread, against 15 to 30 s for a frame of 3072
+/// virtual ranks), and a new camera, transfer function, mode or image size does not change it.
+struct vtkHybridVolumeRenderer::ConvertedInput
+{
+  /// What the conversion depends on: the input and its modification time, the array, the
+  /// origin taken from its range, and the cut into ranks.
+  struct Key
+  {
+    vtkDataObject* Input = nullptr;
+    vtkMTimeType Time = 0;
+    std::string Array;
+    bool PreferCells = false;
+    double Origin = 0;
+    int Decomposition = 0, Rank = 0, Ranks = 0, LocalRanks = 0;
+
+    bool operator==(const Key& k) const
+    {
+      return this->Input == k.Input && this->Time == k.Time && this->Array == k.Array &&
+        this->PreferCells == k.PreferCells && this->Origin == k.Origin &&
+        this->Decomposition == k.Decomposition && this->Rank == k.Rank &&
+        this->Ranks == k.Ranks && this->LocalRanks == k.LocalRanks;
+    }
+    /// Whether the whole input's tetrahedra made for virtual ranks (Meshes.Own) serve k too:
+    /// they do not depend on the cut.
+    bool SameWhole(const Key& k) const
+    {
+      return this->LocalRanks > 1 && k.LocalRanks > 1 && this->Input == k.Input &&
+        this->Time == k.Time && this->Array == k.Array && this->PreferCells == k.PreferCells &&
+        this->Origin == k.Origin;
+    }
+  };
+  Key Of;
+  LocalMeshes Meshes;
+  /// Each local rank's bounds (3 lows, 3 highs) and scalar range, before any reduction.
+  std::vector<double> Lows, Highs, Low, High;
+};
 
 vtkHybridVolumeRenderer::vtkHybridVolumeRenderer()
 {
@@ -89,6 +145,7 @@ vtkHybridVolumeRenderer::vtkHybridVolumeRenderer()
 
 vtkHybridVolumeRenderer::~vtkHybridVolumeRenderer()
 {
+  this->ReleaseConvertedInput();
   this->SetColorTransferFunction(nullptr);
   this->SetScalarOpacity(nullptr);
   this->SetRayEndDepths(nullptr);
@@ -233,15 +290,33 @@ int vtkHybridVolumeRenderer::RequestData(
     selection.Origin = hvr::NarrowingOrigin(low[0], high[0]);
   }
 
-  // Conversion: this rank's piece, its share of the whole input, or the whole for virtual ranks.
-  LocalMeshes meshes;
+  // Conversion: this rank's piece, its share of the whole input, or the whole for virtual ranks;
+  // the latest render's where nothing it depends on has changed (ConvertedInput).
+  const ConvertedInput::Key key{ input, InputTime(input), selection.Name, selection.PreferCells,
+    selection.Origin, this->Decomposition, ranks->Rank(0), ranks->Size(), ranks->LocalCount() };
+  const bool convert = !(this->Converted && this->Converted->Of == key);
+  const bool keepWhole = convert && this->Converted && this->Converted->Of.SameWhole(key);
+  if (keepWhole)
+  {
+    this->Converted->Meshes.Views.clear();
+    this->Converted->Meshes.Virtual.reset();
+  }
+  else if (convert)
+  {
+    this->ReleaseConvertedInput(); // before the new meshes are made
+    this->Converted = std::make_unique<ConvertedInput>();
+  }
+  LocalMeshes& meshes = this->Converted->Meshes;
   error = hvr::MessageOfFailure("Convert", [&] {
+    if (!convert)
+      return hvr::InjectedFailure("Validate", firstRank);
     const hvr::Decomposition decomposition = this->Decomposition == DECOMPOSITION_PIECES
       ? hvr::Decomposition::Contiguous
       : hvr::Decomposition(this->Decomposition - DECOMPOSITION_CONTIGUOUS);
     if (virtualRanks)
     {
-      hvr::AppendTetrahedra(input, selection, meshes.Own);
+      if (!keepWhole)
+        hvr::AppendTetrahedra(input, selection, meshes.Own);
       const hvr::TetrahedraShare share =
         hvr::ShareOf(input, decomposition, 0, ranks->LocalCount());
       meshes.Virtual = std::make_unique<hvr::RankMeshes>(meshes.Own, share.Assignment);
@@ -260,31 +335,56 @@ int vtkHybridVolumeRenderer::RequestData(
     const hvr::device::Invoker invoker(this->Device == DEVICE_SERIAL
         ? hvr::device::DeviceAdapter::Serial
         : hvr::device::DeviceAdapter::Tbb);
-    for (const hvr::TetMesh& mesh : meshes.Views)
-      mesh.Validate(invoker);
+    // The views hold Own's tetrahedra, each once: Own is valid where every view is. Its first
+    // error is named as the first failing view names it.
+    if (!meshes.Validated)
+    {
+      try
+      {
+        meshes.Own.View().Validate(invoker);
+      }
+      catch (const hvr::Error&)
+      {
+        for (const hvr::TetMesh& mesh : meshes.Views)
+          mesh.Validate(invoker);
+      }
+      meshes.Validated = true;
+    }
     hvr::InjectedFailure("Validate", firstRank);
   });
+  if (!error.empty())
+    this->ReleaseConvertedInput();
   if (failedOnAnyRank(error))
     return 0;
 
   // The lattice and the transfer function come from global bounds and range, so every rank,
   // empty or not, has the same ones. An empty rank's inverted box and range are neutral.
   const std::size_t locals = meshes.Views.size();
-  std::vector<double> lows(3 * locals), highs(3 * locals), low(locals), high(locals);
-  for (std::size_t i = 0; i < locals; ++i)
+  ConvertedInput& converted = *this->Converted;
+  if (convert)
   {
-    double b[6];
-    meshes.Views[i].Bounds(b);
-    float range[2];
-    meshes.Views[i].ScalarRange(range);
-    for (int a = 0; a < 3; ++a)
+    converted.Lows.resize(3 * locals);
+    converted.Highs.resize(3 * locals);
+    converted.Low.resize(locals);
+    converted.High.resize(locals);
+    for (std::size_t i = 0; i < locals; ++i)
     {
-      lows[3 * i + a] = b[2 * a];
-      highs[3 * i + a] = b[2 * a + 1];
+      double b[6];
+      meshes.Views[i].Bounds(b);
+      float range[2];
+      meshes.Views[i].ScalarRange(range);
+      for (int a = 0; a < 3; ++a)
+      {
+        converted.Lows[3 * i + a] = b[2 * a];
+        converted.Highs[3 * i + a] = b[2 * a + 1];
+      }
+      converted.Low[i] = range[0];
+      converted.High[i] = range[1];
     }
-    low[i] = range[0];
-    high[i] = range[1];
+    converted.Of = key;
   }
+  std::vector<double> lows(converted.Lows), highs(converted.Highs), low(converted.Low),
+    high(converted.High);
   ranks->AllReduce(lows, 3, hvr::Reduction::Minimum);
   ranks->AllReduce(highs, 3, hvr::Reduction::Maximum);
   ranks->AllReduce(low, 1, hvr::Reduction::Minimum);
@@ -451,7 +551,6 @@ int vtkHybridVolumeRenderer::RequestData(
     vtkErrorMacro(<< e.what());
     return 0;
   }
-  meshes = LocalMeshes();
   auto* log = dynamic_cast<hvr::VirtualRanks*>(ranks.get());
   this->VirtualRankMessages = log ? log->Messages() : std::vector<hvr::VirtualRanks::Message>();
   const std::vector<double> peaks =
@@ -652,6 +751,11 @@ vtkHybridVolumeRenderer::ErrorTargetChoice vtkHybridVolumeRenderer::ChooseForErr
   }
   choice.Seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return choice;
+}
+
+void vtkHybridVolumeRenderer::ReleaseConvertedInput()
+{
+  this->Converted.reset();
 }
 
 void vtkHybridVolumeRenderer::PrintSelf(ostream& os, vtkIndent indent)

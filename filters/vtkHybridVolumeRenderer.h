@@ -21,6 +21,7 @@
 
 #include <functional>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -344,6 +345,12 @@ public:
   /// The names of the per-rank metrics in the output's field data, in their order.
   static const char* const* TimingMetricNames(int& count);
 
+  /// Frees the tetrahedra kept from the latest render. A render keeps the tetrahedra it made of
+  /// its input (with each rank's bounds and scalar range) and uses them again while the input,
+  /// its array, Decomposition and the ranks stay the same; a render of anything else frees them
+  /// first. The kept memory is what the render held at its peak for them.
+  void ReleaseConvertedInput();
+
 protected:
   vtkHybridVolumeRenderer();
   ~vtkHybridVolumeRenderer() override;
@@ -415,6 +422,9 @@ private:
   /// Rank 0's output: the image, every rank's figures and the frame's accuracy in field data.
   void FillOutput(const hvr::Image& image, const std::vector<hvr::RankFigures>& all,
     const std::vector<double>& peaks, const ErrorTargetChoice& choice, vtkImageData* output);
+
+  struct ConvertedInput;
+  std::unique_ptr<ConvertedInput> Converted; ///< the latest render's tetrahedra
 
   vtkHybridVolumeRenderer(const vtkHybridVolumeRenderer&) = delete;
   void operator=(const vtkHybridVolumeRenderer&) = delete;

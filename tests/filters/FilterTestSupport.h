@@ -99,13 +99,9 @@ inline void ErrorToString(vtkObject*, unsigned long, void* self, void* data)
     *static_cast<std::string*>(self) = static_cast<const char*>(data);
 }
 
-/// Runs the filter on data with the global controller (every rank must call it).
-inline Rendered RunFilter(
-  vtkDataObject* data, const Settings& s, vtkMultiProcessController* controller = nullptr)
+/// Runs the given filter on data with the settings (every rank of its controller must call it).
+inline Rendered RunFilter(vtkHybridVolumeRenderer* filter, vtkDataObject* data, const Settings& s)
 {
-  vtkNew<vtkHybridVolumeRenderer> filter;
-  if (controller)
-    filter->SetController(controller);
   filter->SetInputData(data);
   filter->SetMode(s.Mode);
   filter->SetSmallCellThreshold(s.Threshold);
@@ -133,8 +129,9 @@ inline Rendered RunFilter(
   vtkNew<vtkCallbackCommand> onError;
   onError->SetCallback(&ErrorToString);
   onError->SetClientData(&r.Error);
-  filter->AddObserver(vtkCommand::ErrorEvent, onError);
+  const unsigned long observer = filter->AddObserver(vtkCommand::ErrorEvent, onError);
   r.Ok = filter->GetExecutive()->Update() != 0;
+  filter->RemoveObserver(observer);
   vtkImageData* image = filter->GetOutput();
   if (r.Ok && image->GetNumberOfPoints() > 0)
   {
@@ -142,9 +139,21 @@ inline Rendered RunFilter(
     r.Rgba.resize(rgba->GetNumberOfValues());
     for (vtkIdType i = 0; i < rgba->GetNumberOfValues(); ++i)
       r.Rgba[i] = float(rgba->GetComponent(i / 4, int(i % 4)));
-    r.Figures = image->GetFieldData();
+    // A copy: a filter that renders again may refill its output's.
+    r.Figures = vtkSmartPointer<vtkFieldData>::New();
+    r.Figures->DeepCopy(image->GetFieldData());
   }
   return r;
+}
+
+/// Runs a new filter on data with the global controller (every rank must call it).
+inline Rendered RunFilter(
+  vtkDataObject* data, const Settings& s, vtkMultiProcessController* controller = nullptr)
+{
+  vtkNew<vtkHybridVolumeRenderer> filter;
+  if (controller)
+    filter->SetController(controller);
+  return RunFilter(filter, data, s);
 }
 
 inline double MaxDifference(const std::vector<float>& a, const std::vector<float>& b)

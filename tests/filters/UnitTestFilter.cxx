@@ -14,12 +14,14 @@
 
 #include <vtkCellArray.h>
 #include <vtkColorTransferFunction.h>
+#include <vtkDataSet.h>
 #include <vtkDummyController.h>
 #include <vtkExtractCells.h>
 #include <vtkFloatArray.h>
 #include <vtkIdList.h>
 #include <vtkImageData.h>
 #include <vtkPiecewiseFunction.h>
+#include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkUnstructuredGrid.h>
 
@@ -265,6 +267,59 @@ TEST(VirtualRanks, ConcurrentRanksGiveTheSequentialImageAndEveryCount)
       EXPECT_FALSE(failed.Ok);
       EXPECT_NE(failed.Error.find(message), std::string::npos) << failed.Error;
     }
+}
+
+/// A filter keeps the tetrahedra of its latest render for the next one of the same input
+/// (vtkHybridVolumeRenderer::ReleaseConvertedInput): every render of one filter, through changes
+/// of camera, mode, rank count, decomposition and the input's values, gives the image and every
+/// count a new filter gives.
+TEST(VirtualRanks, KeptTetrahedraGiveTheImageAndCountsOfANewFilter)
+{
+  auto fire = FireRoom();
+  Settings s;
+  s.Array = "t";
+  s.VirtualRanks = 3;
+  s.Decomposition = vtkHybridVolumeRenderer::DECOMPOSITION_CONTIGUOUS;
+  s.Threshold = 0;
+  int count = 0;
+  const char* const* names = vtkHybridVolumeRenderer::TimingMetricNames(count);
+  vtkNew<vtkHybridVolumeRenderer> kept;
+  std::vector<float> previous;
+  auto expectSame = [&](const std::string& trace) {
+    SCOPED_TRACE(trace);
+    const Rendered again = RunFilter(kept, fire, s);
+    const Rendered fresh = RunFilter(fire, s);
+    ASSERT_TRUE(again.Ok) << again.Error;
+    ASSERT_TRUE(fresh.Ok) << fresh.Error;
+    EXPECT_GT(Total(fresh.Rgba), 0.0);
+    EXPECT_EQ(again.Rgba, fresh.Rgba);
+    for (int m = RankFigures::PhaseCount; m < count; ++m)
+      EXPECT_EQ(again.PerRank(names[m]), fresh.PerRank(names[m])) << names[m];
+    previous = fresh.Rgba;
+  };
+  expectSame("first render");
+  s.Camera = vtkHybridVolumeRenderer::CAMERA_ZOOM_IN;
+  s.Mode = vtkHybridVolumeRenderer::OBJECT_ORDER;
+  expectSame("another camera and mode");
+  s.VirtualRanks = 5;
+  expectSame("more ranks");
+  s.Decomposition = vtkHybridVolumeRenderer::DECOMPOSITION_ROUND_ROBIN;
+  expectSame("another decomposition");
+  // New values in place: the array's modification time is the input's.
+  const std::vector<float> before = previous;
+  auto* t = vtkDataSet::SafeDownCast(fire)->GetPointData()->GetArray("t");
+  double range[2];
+  t->GetRange(range);
+  for (vtkIdType i = 0; i < t->GetNumberOfTuples(); ++i)
+    t->SetTuple1(i, range[0] + range[1] - t->GetTuple1(i));
+  t->Modified();
+  expectSame("new values");
+  EXPECT_GT(MaxDifference(previous, before), 0.01) << "the new values change the image";
+  s.VirtualRanks = 0;
+  s.Decomposition = vtkHybridVolumeRenderer::DECOMPOSITION_PIECES;
+  expectSame("one rank");
+  kept->ReleaseConvertedInput();
+  expectSame("released");
 }
 
 TEST(EarlyRayTermination, FilterAutoRendersAsOffOrAsOnFromTheTransferFunction)

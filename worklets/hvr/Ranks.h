@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -54,11 +55,15 @@ public:
   /// The rank id of local rank `local`.
   virtual int Rank(int local) const = 0;
 
-  /// Direct send (paper 3.3.2): every local rank's outbox to the destination ranks. Returns, for
-  /// each local rank, the items every rank sent it, in source-rank order, and adds to counters
-  /// (one per local rank). itemBytes is sizeof the trivially copyable item type.
-  virtual std::vector<std::vector<unsigned char>> Exchange(const std::vector<Outbox>& outboxes,
-    std::size_t itemBytes, std::vector<ExchangeCounters>& counters) = 0;
+  /// Where a local rank's received items go: inbox(local, items) returns room for that many
+  /// items, called once for each local rank before anything is written there.
+  using Inbox = std::function<unsigned char*(int local, std::uint64_t items)>;
+
+  /// Direct send (paper 3.3.2): every local rank's outbox to the destination ranks. Writes, for
+  /// each local rank, the items every rank sent it, in source-rank order, into its inbox, and
+  /// adds to counters (one per local rank). itemBytes is sizeof the trivially copyable item type.
+  virtual void Exchange(const std::vector<Outbox>& outboxes, std::size_t itemBytes,
+    std::vector<ExchangeCounters>& counters, const Inbox& inbox) = 0;
 
   /// Gathers on rank 0 the tiles of every rank (tiles[local], 4 floats a pixel), concatenated in
   /// rank order; lengths[r] is rank r's tile length in floats. Empty on other processes. The
@@ -131,14 +136,11 @@ std::vector<std::vector<T>> ExchangeItems(Ranks& ranks, const std::vector<std::v
     outboxes[i].Items = reinterpret_cast<const unsigned char*>(packed[i].data());
     outboxes[i].Counts = counts[i].data();
   }
-  std::vector<std::vector<unsigned char>> bytes = ranks.Exchange(outboxes, sizeof(T), counters);
-  std::vector<std::vector<T>> received(bytes.size());
-  for (std::size_t i = 0; i < bytes.size(); ++i)
-  {
-    received[i].resize(bytes[i].size() / sizeof(T));
-    std::copy(bytes[i].begin(), bytes[i].end(), reinterpret_cast<unsigned char*>(received[i].data()));
-    std::vector<unsigned char>().swap(bytes[i]);
-  }
+  std::vector<std::vector<T>> received(packed.size());
+  ranks.Exchange(outboxes, sizeof(T), counters, [&](int local, std::uint64_t items) {
+    received[std::size_t(local)].resize(items);
+    return reinterpret_cast<unsigned char*>(received[std::size_t(local)].data());
+  });
   return received;
 }
 

@@ -17,9 +17,8 @@ VirtualRanks::VirtualRanks(int count)
     throw Error("the number of virtual ranks must be at least 1");
 }
 
-std::vector<std::vector<unsigned char>> VirtualRanks::Exchange(
-  const std::vector<Outbox>& outboxes, std::size_t itemBytes,
-  std::vector<ExchangeCounters>& counters)
+void VirtualRanks::Exchange(const std::vector<Outbox>& outboxes, std::size_t itemBytes,
+  std::vector<ExchangeCounters>& counters, const Inbox& inbox)
 {
   const int n = this->Count;
   // Sizes first, as the MPI exchange sends its counts first; then each source's runs go to
@@ -28,10 +27,10 @@ std::vector<std::vector<unsigned char>> VirtualRanks::Exchange(
   for (int s = 0; s < n; ++s)
     for (int d = 0; d < n; ++d)
       incoming[d] += outboxes[s].Counts[d];
-  std::vector<std::vector<unsigned char>> inboxes(n);
+  std::vector<unsigned char*> inboxes(n);
   std::vector<std::size_t> filled(n, 0);
   for (int d = 0; d < n; ++d)
-    inboxes[d].resize(incoming[d] * itemBytes);
+    inboxes[d] = inbox(d, incoming[d]);
   for (int s = 0; s < n; ++s)
   {
     const unsigned char* from = outboxes[s].Items;
@@ -43,7 +42,7 @@ std::vector<std::vector<unsigned char>> VirtualRanks::Exchange(
       counters[d].Received += items;
       if (items == 0)
         continue;
-      std::memcpy(inboxes[d].data() + filled[d], from, bytes);
+      std::memcpy(inboxes[d] + filled[d], from, bytes);
       filled[d] += bytes;
       from += bytes;
       if (s == d)
@@ -57,7 +56,6 @@ std::vector<std::vector<unsigned char>> VirtualRanks::Exchange(
     }
   }
   ++this->Rounds;
-  return inboxes;
 }
 
 std::vector<float> VirtualRanks::GatherTiles(
