@@ -252,9 +252,11 @@ TEST(TileWork, EachRanksOwnAndTileWorkComeOutTheSame)
   const ThresholdCosts k;
   // Every pixel: compositing, and sending it in the gather.
   const double pixelCost = k.PerTilePixel + k.PerGatheredPixel;
-  const double perLeftPixel =
-    300 *
-      ((k.PerEstimatedSample * 20000 + k.PerReceivedCell) / (32 * 64) + k.PerCompositedPartial) +
+  // The cells' bytes, received by the tile owners: a large cell's record, a small cell's
+  // partial composites (ThresholdCosts::PerByteMoved).
+  const double perLeftPixel = 300 *
+      ((k.PerEstimatedSample * 20000 + k.PerReceivedCell + k.RecordBytes(ranks)) / (32 * 64) +
+        k.PerCompositedPartial) +
     pixelCost;
   std::vector<double> tileWork(ranks, 0.0);
   for (int y = 0; y < height; ++y)
@@ -264,7 +266,7 @@ TEST(TileWork, EachRanksOwnAndTileWorkComeOutTheSame)
       if (x < 32)
         w = perLeftPixel;
       if (x == 40 && y == 40)
-        w += 10000 * k.PerCompositedPartial;
+        w += 10000 * (k.PerCompositedPartial + k.PartialBytesPerPixel(ranks));
       tileWork[tiling.Owner(x, y)] += w;
     }
   const double level = own[1] + targets[1];

@@ -421,6 +421,43 @@ TEST(ThresholdModel, LargeCellsOnOneRankGoToTheTileOwners)
   EXPECT_LE(threshold, 20000.0);
 }
 
+// What crosses between ranks is priced by its bytes at each end: nothing for one rank, a rank's
+// share of a node's interface between nodes, a record of 112 bytes against 24-byte partial
+// composites. Cells all on one rank, spread over the tiles: without the bytes the tile owners
+// sample them (image order splits the work 24 ways); where a record's bytes cost far more than
+// the cell's own sampling, the cells stay small.
+TEST(ThresholdModel, TheBytesOfARecordAgainstThoseOfItsPartialCompositesDecide)
+{
+  ThresholdCosts k;
+  EXPECT_EQ(k.PerByteMoved(1), 0.0);
+  EXPECT_DOUBLE_EQ(k.PerByteMoved(12), 1 / 5e9);
+  EXPECT_DOUBLE_EQ(k.PerByteMoved(13), 12 / 10e9);
+  EXPECT_DOUBLE_EQ(k.RecordBytes(3072), 112 * 12 / 10e9);
+  EXPECT_DOUBLE_EQ(k.PartialBytesPerPixel(3072), 24 * 0.048 * 12 / 10e9);
+  const int n = 24;
+  VirtualRanks ranks(n);
+  const ImageTiling tiling(96, 64, n);
+  std::vector<CellAssessment> cells(n, Cells(0, 1.f, { 0, 0, 0, 0 }));
+  for (int y = 0; y < 64; y += 4)
+    for (int x = 0; x < 96; x += 4)
+    {
+      const CellAssessment one = Cells(4, 100.f, { x, x, y, y });
+      cells[0].Classes.insert(cells[0].Classes.end(), one.Classes.begin(), one.Classes.end());
+      cells[0].Estimates.insert(cells[0].Estimates.end(), one.Estimates.begin(), one.Estimates.end());
+      cells[0].Footprints.insert(
+        cells[0].Footprints.end(), one.Footprints.begin(), one.Footprints.end());
+    }
+  std::vector<const CellAssessment*> assessments;
+  for (const CellAssessment& a : cells)
+    assessments.push_back(&a);
+  ThresholdCosts free = k;
+  free.InterfaceBandwidth = free.LocalBandwidth = 1e30;
+  EXPECT_LE(ThresholdForFrame(ranks, tiling, assessments, free), 100.0);
+  ThresholdCosts slow = k;
+  slow.InterfaceBandwidth = 5e7; // 240 ns a byte at each end: 54 us a record
+  EXPECT_GT(ThresholdForFrame(ranks, tiling, assessments, slow), 100.0);
+}
+
 // The chosen threshold is one of the candidates, and the same whichever rank asks.
 TEST(ThresholdModel, TheChoiceIsACandidateAndTheSameOnEveryRank)
 {

@@ -2,6 +2,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "ThresholdModel.h"
 
+#include "Exchange.h"
+#include "PartialComposite.h"
 #include "TileWork.h"
 
 #include <algorithm>
@@ -10,12 +12,26 @@
 namespace hvr
 {
 
+double ThresholdCosts::PartialBytesPerPixel(int ranks) const
+{
+  return this->PerByteMoved(ranks) * double(sizeof(PartialComposite)) *
+    this->PartialsPerFootprintPixel;
+}
+
+double ThresholdCosts::RecordBytes(int ranks) const
+{
+  return this->PerByteMoved(ranks) * double(sizeof(LargeCellRecord));
+}
+
 double ThresholdForFrame(Ranks& ranks, const ImageTiling& tiling,
   const std::vector<const CellAssessment*>& assessments, const ThresholdCosts& costs,
   TileSizing sizing, const device::Invoker& invoker)
 {
   const int J = ThresholdCandidates;
   const std::size_t tiles = std::size_t(tiling.Count());
+  // Sent by one rank, received by another: both ends.
+  const double partialBytes = 2 * costs.PartialBytesPerPixel(ranks.Size());
+  const double recordBytes = 2 * costs.RecordBytes(ranks.Size());
   // small[local][j]: the object-order work of the local rank's cells whose first candidate
   // that makes them small is j; large[j][t]: the image-order work on tile t of the cells whose
   // first such candidate is j (large for every candidate below j); summed over this process.
@@ -46,13 +62,13 @@ double ThresholdForFrame(Ranks& ranks, const ImageTiling& tiling,
           const double pixels = double(f.X1 - f.X0 + 1) * double(f.Y1 - f.Y0 + 1);
           if (first < J)
             sums.Small[first] += costs.PerSmallCell + costs.PerEstimatedSample * estimate +
-              costs.PerPartialComposite * pixels;
+              (costs.PerPartialComposite + partialBytes) * pixels;
           if (first == 0)
             continue; // small at every candidate
           // Large below candidate `first`: its share of the work on every tile it overlaps.
           double* large = &sums.Large[std::size_t(first) * tiles];
           tiling.ForEachOverlap(f.X0, f.X1, f.Y0, f.Y1, [&](int t, double inside) {
-            large[t] += costs.PerReceivedCell + costs.PerCellRecord +
+            large[t] += costs.PerReceivedCell + costs.PerCellRecord + recordBytes +
               costs.PerEstimatedSample * estimate * inside / pixels;
           });
         }

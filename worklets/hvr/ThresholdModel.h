@@ -11,7 +11,9 @@
 // with a cost a cell: a small cell's partial composites (one a pixel it covers) are built, sent
 // and composited; a large cell is packed once for every tile it overlaps, and each tile's owner
 // unpacks it and samples its share (the estimate times the fraction of its footprint inside the
-// tile). The candidates are the powers of 4 from 1 (image order) to 4^15 (more than any
+// tile). What crosses between ranks also costs its bytes at each end (PerByteMoved): a large
+// cell's 112-byte record for each tile against a small cell's 24-byte partial composites, so a
+// cell whose partial composites cost less to send than itself stays small. The candidates are the powers of 4 from 1 (image order) to 4^15 (more than any
 // estimate: object order). Every rank computes its part from its own cells; one maximum and one
 // sum over the ranks make the choice the same on all of them, at any rank count.
 //
@@ -57,6 +59,30 @@ struct ThresholdCosts
   double PerTilePixel = 34e-9;
   /// passing a pixel (16 bytes) on in the gather, at 10 GB/s: a transfer, not fitted
   double PerGatheredPixel = 1.6e-9;
+  /// the partial composites a small cell sends for each pixel of its footprint (CostFit's
+  /// PartialsPerFootprintPixel, in the fit above)
+  double PartialsPerFootprintPixel = 0.048;
+  /// Moving bytes between ranks, at each end: the paper's machine's node interface of 10 GB/s
+  /// (hvr-scale's network model, hvrScaleModel.h) shared by a node's 12 ranks, between nodes;
+  /// 5 GB/s a rank within one node. Transfers, not fitted.
+  double InterfaceBandwidth = 10e9;
+  int RanksPerInterface = 12;
+  double LocalBandwidth = 5e9;
+
+  /// The seconds a byte sent between two of `ranks` ranks costs each end: 0 for one rank, which
+  /// sends nothing; within one node's ranks at LocalBandwidth; beyond, a node's interface shared
+  /// by its ranks.
+  double PerByteMoved(int ranks) const
+  {
+    if (ranks <= 1)
+      return 0.0;
+    return ranks <= this->RanksPerInterface ? 1.0 / this->LocalBandwidth
+                                            : this->RanksPerInterface / this->InterfaceBandwidth;
+  }
+  /// Moving the partial composites of one pixel of a small cell's footprint, at each end.
+  double PartialBytesPerPixel(int ranks) const;
+  /// Moving one large cell's record to one tile, at each end.
+  double RecordBytes(int ranks) const;
 };
 
 /// The number of candidate thresholds: 4^0 to 4^15.

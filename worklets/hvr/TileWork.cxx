@@ -66,15 +66,21 @@ void TileWork::CellWork(
   const double pixels = double(f.X1 - f.X0 + 1) * double(f.Y1 - f.Y0 + 1);
   const double estimate = a.Estimates[c];
   // Every pixel of the footprint gets at most one partial composite, sorted and composited by
-  // the pixel's owner: that part of a partial composite's cost moves to the tile.
+  // the pixel's owner: that part of a partial composite's cost moves to the tile. What is sent
+  // costs its bytes at both ends (ThresholdCosts::PerByteMoved).
   perPixel = k.PerCompositedPartial;
   if (a.Classes[c] == CellClass::Small)
+  {
+    const double bytes = k.PartialBytesPerPixel(this->Size);
     own = k.PerSmallCell + k.PerEstimatedSample * estimate +
-      (k.PerPartialComposite - k.PerCompositedPartial) * pixels;
+      (k.PerPartialComposite - k.PerCompositedPartial + bytes) * pixels;
+    perPixel += bytes;
+  }
   else
   {
-    own = k.PerCellRecord;
-    perPixel += (k.PerEstimatedSample * estimate + k.PerReceivedCell) / pixels;
+    const double bytes = k.RecordBytes(this->Size);
+    own = k.PerCellRecord + bytes;
+    perPixel += (k.PerEstimatedSample * estimate + k.PerReceivedCell + bytes) / pixels;
   }
 }
 
