@@ -56,7 +56,8 @@ public:
   virtual int Rank(int local) const = 0;
 
   /// Where a local rank's received items go: inbox(local, items) returns room for that many
-  /// items, called once for each local rank before anything is written there.
+  /// items, called once for each local rank before anything is written there (from more than
+  /// one thread at once for different ranks).
   using Inbox = std::function<unsigned char*(int local, std::uint64_t items)>;
 
   /// Direct send (paper 3.3.2): every local rank's outbox to the destination ranks. Writes, for

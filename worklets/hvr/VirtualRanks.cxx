@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cstring>
+#include <exception>
+#include <thread>
 
 namespace hvr
 {
@@ -21,32 +23,20 @@ void VirtualRanks::Exchange(const std::vector<Outbox>& outboxes, std::size_t ite
   std::vector<ExchangeCounters>& counters, const Inbox& inbox)
 {
   const int n = this->Count;
-  // Sizes first, as the MPI exchange sends its counts first; then each source's runs go to
-  // their destinations in source order, so every inbox holds its items in source-rank order.
+  // Sizes first, as the MPI exchange sends its counts first, and every message counted and
+  // logged; then each source's runs go to their destinations in source order, so every inbox
+  // holds its items in source-rank order.
   std::vector<std::uint64_t> incoming(n, 0);
   for (int s = 0; s < n; ++s)
     for (int d = 0; d < n; ++d)
-      incoming[d] += outboxes[s].Counts[d];
-  std::vector<unsigned char*> inboxes(n);
-  std::vector<std::size_t> filled(n, 0);
-  for (int d = 0; d < n; ++d)
-    inboxes[d] = inbox(d, incoming[d]);
-  for (int s = 0; s < n; ++s)
-  {
-    const unsigned char* from = outboxes[s].Items;
-    for (int d = 0; d < n; ++d)
     {
       const std::uint64_t items = outboxes[s].Counts[d];
-      const std::size_t bytes = items * itemBytes;
+      incoming[d] += items;
       counters[s].Sent += items;
       counters[d].Received += items;
-      if (items == 0)
+      if (items == 0 || s == d)
         continue;
-      std::memcpy(inboxes[d] + filled[d], from, bytes);
-      filled[d] += bytes;
-      from += bytes;
-      if (s == d)
-        continue;
+      const std::size_t bytes = items * itemBytes;
       counters[s].BytesSent += bytes;
       counters[d].BytesReceived += bytes;
       ++counters[s].MessagesSent;
@@ -54,8 +44,57 @@ void VirtualRanks::Exchange(const std::vector<Outbox>& outboxes, std::size_t ite
       if (this->LogMessages)
         this->Log.push_back({ s, d, this->Rounds, bytes });
     }
-  }
   ++this->Rounds;
+  // The copies are memory traffic, not a rank's compute (a network model prices the exchange):
+  // the destinations are shared out in contiguous ranges over a few threads, each of which
+  // finds every source's run for its first destination and walks on from there.
+  auto copy = [&](int first, int last) {
+    std::vector<unsigned char*> to(std::size_t(last - first));
+    for (int d = first; d < last; ++d)
+      to[std::size_t(d - first)] = inbox(d, incoming[d]);
+    for (int s = 0; s < n; ++s)
+    {
+      const std::uint64_t* counts = outboxes[s].Counts;
+      std::uint64_t before = 0;
+      for (int d = 0; d < first; ++d)
+        before += counts[d];
+      const unsigned char* from = outboxes[s].Items + before * itemBytes;
+      for (int d = first; d < last; ++d)
+      {
+        const std::size_t bytes = counts[d] * itemBytes;
+        if (bytes == 0)
+          continue;
+        std::memcpy(to[std::size_t(d - first)], from, bytes);
+        to[std::size_t(d - first)] += bytes;
+        from += bytes;
+      }
+    }
+  };
+  const int threads = std::max(1, std::min({ n, 4, int(std::thread::hardware_concurrency()) }));
+  std::vector<std::exception_ptr> failures(static_cast<std::size_t>(threads));
+  std::vector<std::thread> helpers;
+  for (int t = 0; t < threads; ++t)
+  {
+    auto part = [&, t] {
+      try
+      {
+        copy(int(std::int64_t(n) * t / threads), int(std::int64_t(n) * (t + 1) / threads));
+      }
+      catch (...)
+      {
+        failures[std::size_t(t)] = std::current_exception();
+      }
+    };
+    if (t + 1 < threads)
+      helpers.emplace_back(part);
+    else
+      part();
+  }
+  for (std::thread& helper : helpers)
+    helper.join();
+  for (const std::exception_ptr& failure : failures)
+    if (failure)
+      std::rethrow_exception(failure);
 }
 
 std::vector<float> VirtualRanks::GatherTiles(
