@@ -1,7 +1,8 @@
 // SPDX-FileCopyrightText: HVR developers
 // SPDX-License-Identifier: BSD-3-Clause
 // The device layer's sort by key (device/Device.h): on both devices and any thread count it gives
-// what a stable sort gives, whether the keys fit in one radix pass or four, in one block or many.
+// what a stable sort gives, whether the keys fit in one radix pass or four (or one counting pass for small keys), in one
+// block or many.
 
 #include "hvr/device/Device.h"
 
@@ -54,6 +55,9 @@ TEST(Device, SortByKeyIsAStableSortOnBothDevices)
       ExpectStable(1, 10, adapter, threads);
       ExpectStable(1000, 7, adapter, threads);          // one pass, one block
       ExpectStable(300001, 200, adapter, threads);      // one pass, five blocks
+      ExpectStable(300001, 1001, adapter, threads);     // one pass on 1001 buckets
+      ExpectStable(300001, 4096, adapter, threads);     // one pass on 4096 buckets
+      ExpectStable(300001, 4097, adapter, threads);     // two passes
       ExpectStable(300001, 1u << 20, adapter, threads); // three passes
       ExpectStable(200000, 0xFFFFFFFFu, adapter, threads); // four passes
     }

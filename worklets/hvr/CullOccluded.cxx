@@ -247,13 +247,14 @@ std::uint64_t CullOccludedCells(const device::Invoker& invoker, const TetMesh& m
   std::vector<float> computed;
   std::vector<Occludee> cells(visible.size());
   {
-    const std::vector<std::uint32_t> ordered = FrontToBack(
-      invoker, mesh, visible, lattice, assessment.NearestDepths.data(), computed);
+    const std::vector<std::uint32_t> ordered = FrontToBack(invoker, mesh, visible, lattice,
+      IntegrationMode::Sampled, assessment.NearestDepths.data(), computed);
     std::vector<std::uint32_t>().swap(visible);
     invoker(ordered.size(), [&](std::size_t i) {
       const std::uint32_t cell = ordered[i];
       cells[i] = { assessment.Footprints[cell],
-        std::int32_t(lattice.LastSampleBefore(assessment.NearestDepths[cell])), cell };
+        std::int32_t(FrontIndex(lattice, IntegrationMode::Sampled, assessment.NearestDepths[cell])),
+        cell };
     });
   }
   const std::size_t n = cells.size();

@@ -9,7 +9,6 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <cstring>
 #include <memory>
 #include <mutex>
 #include <utility>
@@ -145,28 +144,30 @@ std::size_t NextSlab(std::size_t slab, std::size_t count, double darkest)
   return darkest < 0.01 ? least : std::min(2 * slab, std::max<std::size_t>(256, least));
 }
 
-/// An unsigned key in the order of the float (finite) v.
-std::uint32_t SortableKey(float v)
-{
-  std::uint32_t bits;
-  std::memcpy(&bits, &v, sizeof bits);
-  return (bits & 0x80000000u) ? ~bits : (bits | 0x80000000u);
-}
-
 } // namespace
 
+int FrontIndex(const SampleLattice& lattice, IntegrationMode integration, double nearest)
+{
+  if (integration == IntegrationMode::Sampled)
+    return lattice.LastSampleBefore(nearest);
+  return FloorClamped(
+           (nearest - lattice.Near) * lattice.InverseStep, 0, lattice.SamplesPerRay - 1) - 1;
+}
+
 std::vector<std::uint32_t> FrontToBack(const device::Invoker& invoker, const TetMesh& mesh,
-  const std::vector<std::uint32_t>& cells, const SampleLattice& lattice, const float* known,
-  std::vector<float>& nearest)
+  const std::vector<std::uint32_t>& cells, const SampleLattice& lattice,
+  IntegrationMode integration, const float* known, std::vector<float>& nearest)
 {
   if (!known)
     nearest.assign(mesh.NumberOfTets, 0.f);
+  // The tiles need their cells in the order of the front index alone, which takes one counting
+  // pass where the depths as floats took four radix passes.
   std::vector<std::uint32_t> keys(cells.size()), ordered(cells);
   invoker(cells.size(), [&](std::size_t i) {
     const float depth = known ? known[cells[i]] : NearestDepth(mesh, cells[i], lattice);
     if (!known)
       nearest[cells[i]] = depth;
-    keys[i] = SortableKey(depth);
+    keys[i] = std::uint32_t(FrontIndex(lattice, integration, depth) + 1);
   });
   invoker.SortByKey(keys, ordered);
   return ordered;
@@ -266,7 +267,7 @@ TileTimes TerminatedSampleTile(const TetMesh& mesh, const std::uint32_t* cells,
       const std::uint32_t cell = cells[p];
       const CellFootprint& f = footprints[cell];
       // One index in front of the nearest depth, against the sampling's rounding tolerance.
-      const int front = lattice.LastSampleBefore(nearest[cell]);
+      const int front = FrontIndex(lattice, IntegrationMode::Sampled, nearest[cell]);
       // Sample only the box of the footprint's pixels that have not stopped in front of the
       // cell (and skip the cell when there are none).
       const CellFootprint box = RunningBox(f, tile, stop, nearestStop, front);
@@ -281,7 +282,7 @@ TileTimes TerminatedSampleTile(const TetMesh& mesh, const std::uint32_t* cells,
       break;
     // Every sample in front of the next cell's nearest depth is in the buffer (one index of
     // margin, again): follow each running pixel's transmittance up to there.
-    const int complete = lattice.LastSampleBefore(nearest[cells[p]]) - 1;
+    const int complete = FrontIndex(lattice, IntegrationMode::Sampled, nearest[cells[p]]) - 1;
     double darkest = 0.0; // log2 of the least transmittance of a running ray
     for (int local = 0; local < pixels; ++local)
     {
@@ -417,9 +418,7 @@ TileTimes TerminatedIntegrateTile(const TetMesh& mesh, const std::uint32_t* cell
   const int spr = keys.SamplesPerRay;
   // The key interval in front of the one holding view depth s: no segment of a cell whose nearest
   // depth is s starts in front of it.
-  auto front = [&](double s) {
-    return FloorClamped((s - keys.Near) * keys.InverseStep, 0, spr - 1) - 1;
-  };
+  auto front = [&](double s) { return FrontIndex(keys, IntegrationMode::Exact, s); };
 
   // Each pixel's stop (the first key interval where no segment may start; spr while it runs on)
   // and the log2 of the transmittance of its segments counted so far.
@@ -584,7 +583,7 @@ std::vector<PartialComposite> SampleCellsInWindow(const device::Invoker& invoker
   const Clock::time_point ordering = Clock::now();
   std::vector<float> nearest;
   const std::vector<std::uint32_t> ordered = effects.EarlyRayTermination
-    ? FrontToBack(invoker, mesh, cells, lattice, nearestDepths, nearest)
+    ? FrontToBack(invoker, mesh, cells, lattice, integration, nearestDepths, nearest)
     : std::vector<std::uint32_t>();
   const float* nearestDepth = nearestDepths ? nearestDepths : nearest.data();
   const double orderingSeconds = Seconds(ordering, Clock::now());

@@ -516,13 +516,23 @@ enum class IntegrationMode
 /// "sampled" or "exact"; throws hvr::Error on anything else.
 IntegrationMode ParseIntegrationMode(const std::string& name);
 
-/// Early ray termination: the cells front to back by the depth of their nearest vertex (a stable
-/// sort, so ties keep their order). known: that depth of every cell, indexed by tetrahedron id,
-/// as the assessment found it (CellAssessment::NearestDepths); null: it is computed here, into
-/// nearest. Binned in this order, every tile's cells are front to back.
+/// Early ray termination: the depth index in front of a cell whose nearest vertex lies at view
+/// depth nearest (DepthRoundedDown). Sampled: the last sample in front of that depth (one index
+/// of margin against the sampling's rounding tolerance), so the cell owns no sample at or in
+/// front of it but for that margin. Exact (lattice is then the ExactKeyLattice): the key
+/// interval in front of the one holding that depth, in front of which none of the cell's
+/// segments starts. In [-1, SamplesPerRay - 1], and never smaller for a farther nearest depth:
+/// cells in the order of this index are front to back as the tiles need them (SampleCells.cxx).
+int FrontIndex(const SampleLattice& lattice, IntegrationMode integration, double nearest);
+
+/// Early ray termination: the cells front to back by FrontIndex of the depth of their nearest
+/// vertex (a stable sort, so ties keep their order; one counting pass over the depth indices).
+/// known: that depth of every cell, indexed by tetrahedron id, as the assessment found it
+/// (CellAssessment::NearestDepths); null: it is computed here, into nearest. Binned in this
+/// order, every tile's cells are front to back.
 std::vector<std::uint32_t> FrontToBack(const device::Invoker& invoker, const TetMesh& mesh,
-  const std::vector<std::uint32_t>& cells, const SampleLattice& lattice, const float* known,
-  std::vector<float>& nearest);
+  const std::vector<std::uint32_t>& cells, const SampleLattice& lattice,
+  IntegrationMode integration, const float* known, std::vector<float>& nearest);
 
 /// Samples the given cells of the mesh over the pixels of window and turns the samples into
 /// partial composites (SampleCells then BuildPartialComposites, one tile at a time).

@@ -195,8 +195,10 @@ public:
   }
 
   /// Stable sort of values by unsigned integer keys (LSD radix sort, 8 bits a pass, skipping
-  /// passes above the largest key), each pass a ScatterByBucket on 256 digits. keys and values
-  /// are permuted together; a stable sort has one result, the same on every device.
+  /// passes above the largest key), each pass a ScatterByBucket on 256 digits; keys below
+  /// SmallKeys take one ScatterByBucket on largest + 1 buckets instead (depth indices, for early
+  /// ray termination's front-to-back order). keys and values are permuted together; a stable
+  /// sort has one result, the same on every device.
   template <typename Key, typename Value>
   void SortByKey(std::vector<Key>& keys, std::vector<Value>& values) const
   {
@@ -218,6 +220,18 @@ public:
       [](Key& into, Key most) { into = std::max(into, most); });
     std::vector<Key> keysOut(n);
     std::vector<Value> valuesOut(n);
+    if (largest < SmallKeys)
+    {
+      this->ScatterByBucket(n, std::size_t(largest) + 1, block,
+        [&](std::size_t i, auto&& to) { to(std::size_t(keys[i])); }, [](std::size_t) {},
+        [&](std::size_t i, std::size_t slot) {
+          keysOut[slot] = keys[i];
+          valuesOut[slot] = values[i];
+        });
+      keys.swap(keysOut);
+      values.swap(valuesOut);
+      return;
+    }
     for (unsigned shift = 0; shift < 8 * sizeof(Key) && (largest >> shift) != 0; shift += 8)
     {
       this->ScatterByBucket(n, 256, block,
@@ -231,6 +245,9 @@ public:
       values.swap(valuesOut);
     }
   }
+
+  /// SortByKey sorts keys below this in one counting pass (at most MaxBlocks x SmallKeys counts).
+  static constexpr std::size_t SmallKeys = std::size_t(1) << 12;
 
 private:
   DeviceAdapter Device;
