@@ -42,18 +42,28 @@ std::size_t CompositeWindow(const device::Invoker& invoker,
   const PixelWindow& window, const float background[4], float* rgba, bool inDouble)
 {
   const std::size_t pixels = std::size_t(window.Width()) * std::size_t(window.Height());
-  std::vector<std::size_t> begin(pixels), end(pixels);
-  const std::size_t spr = std::size_t(lattice.SamplesPerRay);
-  invoker(pixels, [&](std::size_t i) {
-    const std::size_t x = window.X0 + i % window.Width();
-    const std::size_t y = window.Y0 + i / window.Width();
-    const std::size_t pixel = y * std::size_t(lattice.Width) + x;
-    auto byStart = [](const PartialComposite& p, std::size_t index) { return p.Start < index; };
-    begin[i] = std::size_t(
-      std::lower_bound(sorted.begin(), sorted.end(), pixel * spr, byStart) - sorted.begin());
-    end[i] = std::size_t(
-      std::lower_bound(sorted.begin() + begin[i], sorted.end(), (pixel + 1) * spr, byStart) -
-      sorted.begin());
+  std::vector<std::size_t> begin(pixels, 0), end(pixels, 0);
+  // Each pixel's partial composites are a run of the sorted list (PixelOf its Start):
+  // the item that starts a run writes its begin, the one that ends it its end, one pass over
+  // the list. A pixel of the window without any keeps the empty run [0, 0).
+  const std::size_t n = sorted.size();
+  auto windowPixel = [&](std::size_t pixel, std::size_t& i) {
+    const int x = int(pixel % std::size_t(lattice.Width));
+    const int y = int(pixel / std::size_t(lattice.Width));
+    if (x < window.X0 || x >= window.X1 || y < window.Y0 || y >= window.Y1)
+      return false;
+    i = std::size_t(y - window.Y0) * std::size_t(window.Width()) + std::size_t(x - window.X0);
+    return true;
+  };
+  invoker(n, [&](std::size_t j) {
+    const std::size_t pixel = lattice.PixelOf(sorted[j].Start);
+    std::size_t i;
+    if (!windowPixel(pixel, i))
+      return;
+    if (j == 0 || lattice.PixelOf(sorted[j - 1].Start) != pixel)
+      begin[i] = j;
+    if (j + 1 == n || lattice.PixelOf(sorted[j + 1].Start) != pixel)
+      end[i] = j + 1;
   });
   invoker(pixels, worklet::Composite(sorted.data(), begin.data(), end.data(), background, rgba, inDouble));
   std::size_t used = 0;
