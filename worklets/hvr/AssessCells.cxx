@@ -65,18 +65,28 @@ CellAssessment AssessAllCells(const device::Invoker& invoker, const TetMesh& mes
   return result;
 }
 
-void CellAssessment::Classify(const device::Invoker& invoker, double threshold)
+void CellAssessment::ListSmallAndLarge(const device::Invoker& invoker, bool classify,
+  double threshold, std::vector<std::uint32_t>& small, std::vector<std::uint32_t>& large)
 {
-  invoker(this->Classes.size(), [&](std::size_t i) {
-    if (this->Classes[i] != CellClass::Culled)
-      this->Classes[i] = double(this->Estimates[i]) < threshold ? CellClass::Small : CellClass::Large;
-  });
-  this->SmallCells = this->LargeCells = 0;
-  for (CellClass c : this->Classes)
-  {
-    this->SmallCells += c == CellClass::Small;
-    this->LargeCells += c == CellClass::Large;
-  }
+  // Bucket 0 the small cells, 1 the large; a culled cell goes to none. Both passes class a cell
+  // alike, so the second writes what the first wrote.
+  std::vector<std::uint32_t> listed;
+  const std::vector<std::size_t> start = invoker.ScatterByBucket(this->Classes.size(), 2,
+    std::size_t(1) << 14,
+    [&](std::size_t i, auto&& to) {
+      CellClass& c = this->Classes[i];
+      if (c == CellClass::Culled)
+        return;
+      if (classify)
+        c = double(this->Estimates[i]) < threshold ? CellClass::Small : CellClass::Large;
+      to(c == CellClass::Small ? 0 : 1);
+    },
+    [&](std::size_t total) { listed.resize(total); },
+    [&](std::size_t i, std::size_t slot) { listed[slot] = std::uint32_t(i); });
+  small.assign(listed.begin(), listed.begin() + std::ptrdiff_t(start[1]));
+  large.assign(listed.begin() + std::ptrdiff_t(start[1]), listed.end());
+  this->SmallCells = small.size();
+  this->LargeCells = large.size();
 }
 
 std::vector<std::uint32_t> CellAssessment::Select(

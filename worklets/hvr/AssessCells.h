@@ -242,8 +242,12 @@ struct CellAssessment
   /// Ids of the cells of one class, in id order (count, scan, fill).
   std::vector<std::uint32_t> Select(const device::Invoker& invoker, CellClass which) const;
 
-  /// Classes the cells that are not culled again, small below threshold and large at or above.
-  void Classify(const device::Invoker& invoker, double threshold);
+  /// The small and the large cells' ids, each in id order, and their counts; with classify,
+  /// the cells that are not culled are first classed again, small below threshold and large at
+  /// or above. One stable counting scatter on the two classes (Invoker::ScatterByBucket): a pass
+  /// that classes and counts, and one that fills.
+  void ListSmallAndLarge(const device::Invoker& invoker, bool classify, double threshold,
+    std::vector<std::uint32_t>& small, std::vector<std::uint32_t>& large);
 };
 
 /// Runs AssessCells over every tetrahedron of the mesh. It validates the mesh as it reads it:

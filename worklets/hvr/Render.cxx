@@ -90,10 +90,7 @@ void CountEstimatedWork(const device::Invoker& invoker, const CellAssessment& a,
 void ListCells(const device::Invoker& invoker, double threshold, bool chosen,
   const PixelWindow& image, RankWork& work, RankFigures& f)
 {
-  if (chosen)
-    work.Assessment.Classify(invoker, threshold);
-  work.Small = work.Assessment.Select(invoker, CellClass::Small);
-  work.Large = work.Assessment.Select(invoker, CellClass::Large);
+  work.Assessment.ListSmallAndLarge(invoker, chosen, threshold, work.Small, work.Large);
   f.Values[F::SmallCells] = double(work.Assessment.SmallCells);
   f.Values[F::LargeCells] = double(work.Assessment.LargeCells);
   f.Values[F::CulledCells] = double(work.Assessment.CulledCells);
