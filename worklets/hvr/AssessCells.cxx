@@ -4,6 +4,7 @@
 
 #include "Error.h"
 
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <limits>
@@ -56,12 +57,20 @@ CellAssessment AssessAllCells(const device::Invoker& invoker, const TetMesh& mes
   // may have raised the flag alone: then the mesh is whole.
   if (invalid.load())
     mesh.Validate();
-  for (CellClass c : result.Classes)
-  {
-    result.SmallCells += c == CellClass::Small;
-    result.LargeCells += c == CellClass::Large;
-    result.CulledCells += c == CellClass::Culled;
-  }
+  using Counts = std::array<std::uint64_t, 3>; // culled, small, large: CellClass's values
+  Counts counts{};
+  invoker.BlockReduce(n, std::size_t(1) << 16, counts, Counts{},
+    [&](std::size_t begin, std::size_t end, Counts& block) {
+      for (std::size_t i = begin; i < end; ++i)
+        ++block[std::size_t(result.Classes[i])];
+    },
+    [](Counts& into, const Counts& block) {
+      for (std::size_t k = 0; k < into.size(); ++k)
+        into[k] += block[k];
+    });
+  result.CulledCells = counts[std::size_t(CellClass::Culled)];
+  result.SmallCells = counts[std::size_t(CellClass::Small)];
+  result.LargeCells = counts[std::size_t(CellClass::Large)];
   return result;
 }
 

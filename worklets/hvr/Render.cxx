@@ -344,7 +344,8 @@ Image Render(Ranks& ranks, const device::Invoker& invoker, const std::vector<Tet
     }, false);
   // The tiles, from the cells of every rank once each cell's side is known.
   TileWork tileWork(lattice.Width, lattice.Height, ranks.Size(), ThresholdCosts(), timer.Slots());
-  const bool byWork = sizing == TileSizing::ByWork;
+  // One rank's one tile is the whole image, whatever the work: nothing to cut.
+  const bool byWork = sizing == TileSizing::ByWork && ranks.Size() > 1;
   timer.ForEachRank(F::AssessSeconds, 0.05, [&](int i, int slot) {
     ListCells(invoker, threshold, choose, image, work[i], local[i]);
     if (byWork)
