@@ -10,6 +10,7 @@
 #include "hvr/Composite.h"
 #include "hvr/Error.h"
 #include "hvr/Render.h"
+#include "hvr/SampleCells.h"
 #include "hvr/ImageTiling.h"
 #include "hvr/ThresholdModel.h"
 #include "hvr/VirtualRanks.h"
@@ -513,6 +514,61 @@ TEST(Memory, TheBudgetCoversWhatARankReceivesAsWellAsWhatItSends)
 // The assessment with each point projected once gives every cell the footprint, estimate and
 // class that projecting its own four vertices gives, for every camera preset, the inside one
 // (cells straddling the first plane) included.
+// The one scatter that classes and lists the cells gives what classing, selecting and sorting
+// give apart: the small cells in id order, or in FrontToBack's order for early ray termination,
+// and the large ones in id order, on both devices.
+TEST(Assessment, ListingGivesTheSelectedCellsAndTheFrontToBackOrder)
+{
+  const TetMeshData data = test::MakeCubeGrid(12, -1.0, 1.0,
+    [](double x, double y, double z) { return x * y + z; }, 0.2);
+  const TetMesh mesh = data.View();
+  const double bounds[6] = { -1, 1, -1, 1, -1, 1 };
+  const TransferFunction f = TransferFunction::MakePreset(OpacityPreset::Middle, -2.0, 2.0);
+  const TransferFunctionTable table(f, -2.f, 2.f, 0.05);
+  const SampleLattice lattice =
+    SampleLattice::Make(MakePresetCamera(CameraPreset::MidZoom, bounds), 97, 61, 300, bounds);
+  for (const device::DeviceAdapter adapter :
+    { device::DeviceAdapter::Serial, device::DeviceAdapter::Tbb })
+    for (const bool frontToBack : { false, true })
+    {
+      const device::Invoker invoker(adapter);
+      CellAssessment listed = AssessAllCells(invoker, mesh, lattice, table, HUGE_VAL, false, true);
+      CellAssessment apart = listed;
+      // The median estimate of the visible cells: about half small, half large.
+      std::vector<float> visible;
+      for (std::size_t i = 0; i < listed.Classes.size(); ++i)
+        if (listed.Classes[i] != CellClass::Culled)
+          visible.push_back(listed.Estimates[i]);
+      std::nth_element(visible.begin(), visible.begin() + visible.size() / 2, visible.end());
+      const double threshold = visible[visible.size() / 2];
+      std::vector<std::uint32_t> small, large;
+      listed.ListSmallAndLarge(
+        invoker, true, threshold, small, large, frontToBack ? &lattice : nullptr);
+      for (std::size_t i = 0; i < apart.Classes.size(); ++i)
+        if (apart.Classes[i] != CellClass::Culled)
+          apart.Classes[i] =
+            double(apart.Estimates[i]) < threshold ? CellClass::Small : CellClass::Large;
+      std::vector<std::uint32_t> expectedSmall = apart.Select(invoker, CellClass::Small);
+      const std::vector<std::uint32_t> expectedLarge = apart.Select(invoker, CellClass::Large);
+      ASSERT_GT(expectedSmall.size(), 100u);
+      ASSERT_GT(expectedLarge.size(), 100u);
+      if (frontToBack)
+      {
+        std::vector<float> unused;
+        const std::vector<std::uint32_t> ordered = FrontToBack(invoker, mesh, expectedSmall,
+          lattice, IntegrationMode::Sampled, apart.NearestDepths.data(), unused);
+        ASSERT_NE(ordered, expectedSmall); // the order is not id order
+        expectedSmall = ordered;
+      }
+      EXPECT_EQ(small, expectedSmall);
+      EXPECT_EQ(large, expectedLarge);
+      EXPECT_EQ(listed.SmallCells, expectedSmall.size());
+      EXPECT_EQ(listed.LargeCells, expectedLarge.size());
+      for (std::size_t i = 0; i < apart.Classes.size(); ++i)
+        ASSERT_EQ(listed.Classes[i], apart.Classes[i]) << "cell " << i;
+    }
+}
+
 TEST(Assessment, PointsProjectedOnceGiveEveryCellsOwnFootprint)
 {
   const TetMeshData data = test::MakeCubeGrid(10, -1.0, 1.0,

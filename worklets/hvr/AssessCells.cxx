@@ -3,6 +3,7 @@
 #include "AssessCells.h"
 
 #include "Error.h"
+#include "SampleCells.h"
 
 #include <array>
 #include <atomic>
@@ -75,25 +76,34 @@ CellAssessment AssessAllCells(const device::Invoker& invoker, const TetMesh& mes
 }
 
 void CellAssessment::ListSmallAndLarge(const device::Invoker& invoker, bool classify,
-  double threshold, std::vector<std::uint32_t>& small, std::vector<std::uint32_t>& large)
+  double threshold, std::vector<std::uint32_t>& small, std::vector<std::uint32_t>& large,
+  const SampleLattice* frontToBack)
 {
-  // Bucket 0 the small cells, 1 the large; a culled cell goes to none. Both passes class a cell
-  // alike, so the second writes what the first wrote.
+  // Bucket 0 the small cells, 1 the large, or with frontToBack one bucket for each front of a
+  // small cell (FrontIndex + 1, in [0, SamplesPerRay]) and the large cells after them; a culled
+  // cell goes to none. Both passes class a cell alike, so the second writes what the first
+  // wrote.
+  const std::size_t fronts = frontToBack ? std::size_t(frontToBack->SamplesPerRay) + 1 : 1;
   std::vector<std::uint32_t> listed;
-  const std::vector<std::size_t> start = invoker.ScatterByBucket(this->Classes.size(), 2,
-    std::size_t(1) << 14,
+  const std::vector<std::size_t> start = invoker.ScatterByBucket(this->Classes.size(),
+    fronts + 1, std::size_t(1) << 14,
     [&](std::size_t i, auto&& to) {
       CellClass& c = this->Classes[i];
       if (c == CellClass::Culled)
         return;
       if (classify)
         c = double(this->Estimates[i]) < threshold ? CellClass::Small : CellClass::Large;
-      to(c == CellClass::Small ? 0 : 1);
+      if (c == CellClass::Large)
+        to(fronts);
+      else
+        to(frontToBack ? std::size_t(FrontIndex(*frontToBack, IntegrationMode::Sampled,
+                           this->NearestDepths[i]) + 1)
+                       : 0);
     },
     [&](std::size_t total) { listed.resize(total); },
     [&](std::size_t i, std::size_t slot) { listed[slot] = std::uint32_t(i); });
-  small.assign(listed.begin(), listed.begin() + std::ptrdiff_t(start[1]));
-  large.assign(listed.begin() + std::ptrdiff_t(start[1]), listed.end());
+  small.assign(listed.begin(), listed.begin() + std::ptrdiff_t(start[fronts]));
+  large.assign(listed.begin() + std::ptrdiff_t(start[fronts]), listed.end());
   this->SmallCells = small.size();
   this->LargeCells = large.size();
 }

@@ -245,9 +245,13 @@ struct CellAssessment
   /// The small and the large cells' ids, each in id order, and their counts; with classify,
   /// the cells that are not culled are first classed again, small below threshold and large at
   /// or above. One stable counting scatter on the two classes (Invoker::ScatterByBucket): a pass
-  /// that classes and counts, and one that fills.
+  /// that classes and counts, and one that fills. frontToBack (early ray termination in the
+  /// sampled mode, the assessment holding NearestDepths): the small cells come instead in the
+  /// order FrontToBack gives them (SampleCells.h), by FrontIndex on that lattice, ties in id order, from
+  /// the same scatter on the small cells' front indices (the large cells stay in id order).
   void ListSmallAndLarge(const device::Invoker& invoker, bool classify, double threshold,
-    std::vector<std::uint32_t>& small, std::vector<std::uint32_t>& large);
+    std::vector<std::uint32_t>& small, std::vector<std::uint32_t>& large,
+    const SampleLattice* frontToBack = nullptr);
 };
 
 /// Runs AssessCells over every tetrahedron of the mesh. It validates the mesh as it reads it:

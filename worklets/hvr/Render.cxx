@@ -87,10 +87,12 @@ void CountEstimatedWork(const device::Invoker& invoker, const CellAssessment& a,
 
 /// Phase 1 for one rank, once the threshold is known: its small and its large cells.
 /// chosen: the threshold was chosen after the assessment, which classified at infinity.
+/// frontToBack: list the small cells in FrontToBack's order on that lattice (null: id order).
 void ListCells(const device::Invoker& invoker, double threshold, bool chosen,
-  const PixelWindow& image, RankWork& work, RankFigures& f)
+  const PixelWindow& image, const SampleLattice* frontToBack, RankWork& work, RankFigures& f)
 {
-  work.Assessment.ListSmallAndLarge(invoker, chosen, threshold, work.Small, work.Large);
+  work.Assessment.ListSmallAndLarge(
+    invoker, chosen, threshold, work.Small, work.Large, frontToBack);
   f.Values[F::SmallCells] = double(work.Assessment.SmallCells);
   f.Values[F::LargeCells] = double(work.Assessment.LargeCells);
   f.Values[F::CulledCells] = double(work.Assessment.CulledCells);
@@ -346,8 +348,14 @@ Image Render(Ranks& ranks, const device::Invoker& invoker, const std::vector<Tet
   TileWork tileWork(lattice.Width, lattice.Height, ranks.Size(), ThresholdCosts(), timer.Slots());
   // One rank's one tile is the whole image, whatever the work: nothing to cut.
   const bool byWork = sizing == TileSizing::ByWork && ranks.Size() > 1;
+  // Early ray termination in the sampled mode lists the small cells front to back as it lists
+  // them, so that the object-order pass need not sort them (at most SmallKeys front indices).
+  const bool listFrontToBack = effects.EarlyRayTermination && !exact &&
+    std::size_t(lattice.SamplesPerRay) + 1 <= device::Invoker::SmallKeys;
   timer.ForEachRank(F::AssessSeconds, 0.05, [&](int i, int slot) {
-    ListCells(invoker, threshold, choose, image, work[i], local[i]);
+    ListCells(invoker, threshold, choose, image,
+      listFrontToBack && !work[i].Assessment.NearestDepths.empty() ? &lattice : nullptr, work[i],
+      local[i]);
     if (byWork)
       tileWork.AddRows(ranks.Rank(i), work[i].Assessment, invoker, slot);
   });
@@ -385,7 +393,8 @@ Image Render(Ranks& ranks, const device::Invoker& invoker, const std::vector<Tet
   timer.ForEachRank(F::ObjectOrderSamplingSeconds, 0.45, [&](int i) {
     work[i].Partials = SampleCellsInWindow(invoker, meshes[i], work[i].Small,
       work[i].Assessment.Footprints.data(), keys, table, image, work[i].ObjectOrder, nullptr,
-      integration, effects, NearestDepths(work[i].Assessment));
+      integration, effects, NearestDepths(work[i].Assessment),
+      listFrontToBack && !work[i].Assessment.NearestDepths.empty());
     std::vector<std::uint32_t>().swap(work[i].Small);
   });
   ExchangePartialsAndLargeCells(invoker, ranks, timer, tiling, keys, meshes, work);

@@ -554,7 +554,7 @@ std::vector<PartialComposite> SampleCellsInWindow(const device::Invoker& invoker
   const TetMesh& mesh, const std::vector<std::uint32_t>& cells, const CellFootprint* footprints,
   const SampleLattice& lattice, const TransferFunctionTable& table, const PixelWindow& window,
   SamplingCounters& counters, const ProgressCallback& progress, IntegrationMode integration,
-  const Effects& effects, const float* nearestDepths)
+  const Effects& effects, const float* nearestDepths, bool frontToBack)
 {
   if (window.Empty() || cells.empty())
     return {};
@@ -582,12 +582,13 @@ std::vector<PartialComposite> SampleCellsInWindow(const device::Invoker& invoker
   // tile's cells are front to back).
   const Clock::time_point ordering = Clock::now();
   std::vector<float> nearest;
-  const std::vector<std::uint32_t> ordered = effects.EarlyRayTermination
+  const bool order = effects.EarlyRayTermination && !(frontToBack && nearestDepths);
+  const std::vector<std::uint32_t> ordered = order
     ? FrontToBack(invoker, mesh, cells, lattice, integration, nearestDepths, nearest)
     : std::vector<std::uint32_t>();
   const float* nearestDepth = nearestDepths ? nearestDepths : nearest.data();
   const double orderingSeconds = Seconds(ordering, Clock::now());
-  const std::vector<std::uint32_t>& binned = effects.EarlyRayTermination ? ordered : cells;
+  const std::vector<std::uint32_t>& binned = order ? ordered : cells;
   // Each tile's cells, in their order above: a counting sort in parallel blocks.
   std::vector<std::uint32_t> cellOfPair;
   const std::vector<std::size_t> tileStart = invoker.ScatterByBucket(binned.size(), tiles,

@@ -542,11 +542,13 @@ std::vector<std::uint32_t> FrontToBack(const device::Invoker& invoker, const Tet
 /// termination works tile by tile, in both modes: SampleCells.cxx). nearestDepths: for early
 /// ray termination, the assessment's CellAssessment::NearestDepths, indexed by tetrahedron id, so
 /// that the cells' points are not read again to order them; null: they are computed here.
+/// frontToBack: the cells come in FrontToBack's order already (CellAssessment::ListSmallAndLarge
+/// listed them so, from nearestDepths), and early ray termination bins them as they come.
 std::vector<PartialComposite> SampleCellsInWindow(const device::Invoker& invoker,
   const TetMesh& mesh, const std::vector<std::uint32_t>& cells, const CellFootprint* footprints,
   const SampleLattice& lattice, const TransferFunctionTable& table, const PixelWindow& window,
   SamplingCounters& counters, const ProgressCallback& progress = nullptr,
   IntegrationMode integration = IntegrationMode::Sampled, const Effects& effects = Effects(),
-  const float* nearestDepths = nullptr);
+  const float* nearestDepths = nullptr, bool frontToBack = false);
 
 } // namespace hvr
