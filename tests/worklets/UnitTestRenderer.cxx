@@ -511,20 +511,33 @@ TEST(Memory, TheBudgetCoversWhatARankReceivesAsWellAsWhatItSends)
   }
 }
 
-// The assessment with each point projected once gives every cell the footprint, estimate and
-// class that projecting its own four vertices gives, for every camera preset, the inside one
-// (cells straddling the first plane) included.
+namespace
+{
+/// The assessment tests' scene: a jittered grid of n^3 cubes over [-1, 1]^3 holding x y + z,
+/// with the middle opacity preset over [-2, 2].
+struct AssessmentScene
+{
+  explicit AssessmentScene(int n)
+    : Data(test::MakeCubeGrid(n, -1.0, 1.0, [](double x, double y, double z) { return x * y + z; },
+        0.2))
+    , Table(TransferFunction::MakePreset(OpacityPreset::Middle, -2.0, 2.0), -2.f, 2.f, 0.05)
+  {
+  }
+  TetMeshData Data;
+  const double Bounds[6] = { -1, 1, -1, 1, -1, 1 };
+  TransferFunctionTable Table;
+};
+} // namespace
+
 // The one scatter that classes and lists the cells gives what classing, selecting and sorting
 // give apart: the small cells in id order, or in FrontToBack's order for early ray termination,
 // and the large ones in id order, on both devices.
 TEST(Assessment, ListingGivesTheSelectedCellsAndTheFrontToBackOrder)
 {
-  const TetMeshData data = test::MakeCubeGrid(12, -1.0, 1.0,
-    [](double x, double y, double z) { return x * y + z; }, 0.2);
-  const TetMesh mesh = data.View();
-  const double bounds[6] = { -1, 1, -1, 1, -1, 1 };
-  const TransferFunction f = TransferFunction::MakePreset(OpacityPreset::Middle, -2.0, 2.0);
-  const TransferFunctionTable table(f, -2.f, 2.f, 0.05);
+  const AssessmentScene scene(12);
+  const TetMesh mesh = scene.Data.View();
+  const double* bounds = scene.Bounds;
+  const TransferFunctionTable& table = scene.Table;
   const SampleLattice lattice =
     SampleLattice::Make(MakePresetCamera(CameraPreset::MidZoom, bounds), 97, 61, 300, bounds);
   for (const device::DeviceAdapter adapter :
@@ -569,14 +582,15 @@ TEST(Assessment, ListingGivesTheSelectedCellsAndTheFrontToBackOrder)
     }
 }
 
+// The assessment with each point projected once gives every cell the footprint, estimate and
+// class that projecting its own four vertices gives, for every camera preset, the inside one
+// (cells straddling the first plane) included.
 TEST(Assessment, PointsProjectedOnceGiveEveryCellsOwnFootprint)
 {
-  const TetMeshData data = test::MakeCubeGrid(10, -1.0, 1.0,
-    [](double x, double y, double z) { return x * y + z; }, 0.2);
-  const TetMesh mesh = data.View();
-  const double bounds[6] = { -1, 1, -1, 1, -1, 1 };
-  const TransferFunction f = TransferFunction::MakePreset(OpacityPreset::Middle, -2.0, 2.0);
-  const TransferFunctionTable table(f, -2.f, 2.f, 0.05);
+  const AssessmentScene scene(10);
+  const TetMesh mesh = scene.Data.View();
+  const double* bounds = scene.Bounds;
+  const TransferFunctionTable& table = scene.Table;
   for (const CameraPreset preset : { CameraPreset::ZoomOut, CameraPreset::MidZoom,
          CameraPreset::ZoomIn, CameraPreset::Inside })
   {
