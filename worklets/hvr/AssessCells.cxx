@@ -3,7 +3,9 @@
 #include "AssessCells.h"
 
 #include "Error.h"
+#include "SampleCells.h"
 
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <limits>
@@ -56,27 +58,54 @@ CellAssessment AssessAllCells(const device::Invoker& invoker, const TetMesh& mes
   // may have raised the flag alone: then the mesh is whole.
   if (invalid.load())
     mesh.Validate();
-  for (CellClass c : result.Classes)
-  {
-    result.SmallCells += c == CellClass::Small;
-    result.LargeCells += c == CellClass::Large;
-    result.CulledCells += c == CellClass::Culled;
-  }
+  using Counts = std::array<std::uint64_t, 3>; // culled, small, large: CellClass's values
+  Counts counts{};
+  invoker.BlockReduce(n, std::size_t(1) << 16, counts, Counts{},
+    [&](std::size_t begin, std::size_t end, Counts& block) {
+      for (std::size_t i = begin; i < end; ++i)
+        ++block[std::size_t(result.Classes[i])];
+    },
+    [](Counts& into, const Counts& block) {
+      for (std::size_t k = 0; k < into.size(); ++k)
+        into[k] += block[k];
+    });
+  result.CulledCells = counts[std::size_t(CellClass::Culled)];
+  result.SmallCells = counts[std::size_t(CellClass::Small)];
+  result.LargeCells = counts[std::size_t(CellClass::Large)];
   return result;
 }
 
-void CellAssessment::Classify(const device::Invoker& invoker, double threshold)
+void CellAssessment::ListSmallAndLarge(const device::Invoker& invoker, bool classify,
+  double threshold, std::vector<std::uint32_t>& small, std::vector<std::uint32_t>& large,
+  const SampleLattice* frontToBack)
 {
-  invoker(this->Classes.size(), [&](std::size_t i) {
-    if (this->Classes[i] != CellClass::Culled)
-      this->Classes[i] = double(this->Estimates[i]) < threshold ? CellClass::Small : CellClass::Large;
-  });
-  this->SmallCells = this->LargeCells = 0;
-  for (CellClass c : this->Classes)
-  {
-    this->SmallCells += c == CellClass::Small;
-    this->LargeCells += c == CellClass::Large;
-  }
+  // Bucket 0 the small cells, 1 the large, or with frontToBack one bucket for each front of a
+  // small cell (FrontIndex + 1, in [0, SamplesPerRay]) and the large cells after them; a culled
+  // cell goes to none. Both passes class a cell alike, so the second writes what the first
+  // wrote.
+  const std::size_t fronts = frontToBack ? std::size_t(frontToBack->SamplesPerRay) + 1 : 1;
+  std::vector<std::uint32_t> listed;
+  const std::vector<std::size_t> start = invoker.ScatterByBucket(this->Classes.size(),
+    fronts + 1, std::size_t(1) << 14,
+    [&](std::size_t i, auto&& to) {
+      CellClass& c = this->Classes[i];
+      if (c == CellClass::Culled)
+        return;
+      if (classify)
+        c = double(this->Estimates[i]) < threshold ? CellClass::Small : CellClass::Large;
+      if (c == CellClass::Large)
+        to(fronts);
+      else
+        to(frontToBack ? std::size_t(FrontIndex(*frontToBack, IntegrationMode::Sampled,
+                           this->NearestDepths[i]) + 1)
+                       : 0);
+    },
+    [&](std::size_t total) { listed.resize(total); },
+    [&](std::size_t i, std::size_t slot) { listed[slot] = std::uint32_t(i); });
+  small.assign(listed.begin(), listed.begin() + std::ptrdiff_t(start[fronts]));
+  large.assign(listed.begin() + std::ptrdiff_t(start[fronts]), listed.end());
+  this->SmallCells = small.size();
+  this->LargeCells = large.size();
 }
 
 std::vector<std::uint32_t> CellAssessment::Select(
