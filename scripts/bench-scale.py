@@ -41,6 +41,11 @@ def least(runs, key):
     return first
 
 
+def numbers(values):
+    """values as floats; null (an infinite threshold, object order's) stays None."""
+    return [None if x is None else float(x) for x in values]
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--build", default="build")
@@ -82,7 +87,7 @@ def main():
             mpi = least(mpi_runs, "per_rank_cpu_seconds")
             v = least([runs[mode] for runs in virtual_runs], "per_rank_cpu_seconds")
             for name, values in v["per_rank_counts"].items():
-                if [float(x) for x in mpi["per_rank"][name]] != [float(x) for x in values]:
+                if numbers(mpi["per_rank"][name]) != numbers(values):
                     counts_equal = False
                     print("  counts differ: %s MPI %s virtual %s" % (name, mpi["per_rank"][name], values))
             for phase in PHASES:
