@@ -238,17 +238,21 @@ struct SampleCells
         const std::int32_t recordIndex = Shade ? std::int32_t(this->Buffer.Records.size()) : 0;
         int first = std::numeric_limits<int>::max(), last = -1;
         int k = k0;
-        for (; k <= k1 && !(l.Depth(k) > inner0); ++k)
-          if (this->Owns(v, av, bv, absA, l.Depth(k), x, y))
+        // A candidate near the interval's ends: Owns decides it.
+        const auto candidate = [&](int j) {
+          if (this->Owns(v, av, bv, absA, l.Depth(j), x, y))
           {
             if (Interpolate)
-              column[k] = float(fa + l.Depth(k) * fb);
+              column[j] = float(fa + l.Depth(j) * fb);
             if (Shade)
-              pair[k] = recordIndex;
-            first = std::min(first, k);
-            last = k;
+              pair[j] = recordIndex;
+            first = std::min(first, j);
+            last = j;
             ++written;
           }
+        };
+        for (; k <= k1 && !(l.Depth(k) > inner0); ++k)
+          candidate(k);
         // The samples strictly inside: a prefix of [middle, k1] (depth grows with k), found
         // from the index arithmetic and settled with the same test the loop would make, then
         // filled without a test: up to 8 by one masked vector write (FillShort), more by a
@@ -281,16 +285,7 @@ struct SampleCells
           written += std::uint64_t(k - middle);
         }
         for (; k <= k1; ++k)
-          if (this->Owns(v, av, bv, absA, l.Depth(k), x, y))
-          {
-            if (Interpolate)
-              column[k] = float(fa + l.Depth(k) * fb);
-            if (Shade)
-              pair[k] = recordIndex;
-            first = std::min(first, k);
-            last = k;
-            ++written;
-          }
+          candidate(k);
         // With no sample, first and last leave First and Last as they are: no branch on it.
         this->Buffer.First[local] = std::min(this->Buffer.First[local], first);
         this->Buffer.Last[local] = std::max(this->Buffer.Last[local], last);
