@@ -11,8 +11,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <random>
 #include <string>
+#include <vector>
 
 using namespace hvr;
 
@@ -379,6 +382,50 @@ TEST(Shading, OffIsZeroInTheTimingTable)
       }
       EXPECT_GT(sum, 0.0) << "threshold " << threshold << ", termination " << terminating;
     }
+}
+
+// A tile's factors with each pixel's half vectors computed once (TileShading, where a tile has
+// more cell-pixel pairs than pixels) are those of each pair computed alone, bit for bit; and the
+// highlight taken by squaring for a whole power is std::pow's to float precision.
+TEST(Shading, TileFactorsAreThoseOfEachPairAlone)
+{
+  const SampleLattice lattice = Lattice();
+  const PixelWindow tile{ 3, 40, 19, 56 }; // 16 x 16 pixels, off the image's corner
+  std::mt19937 random(7);
+  std::normal_distribution<double> normal;
+  std::vector<ShadingRecord> records;
+  for (int i = 0; i < 1000; ++i)
+  {
+    const Vec3 random3{ normal(random), normal(random), normal(random) };
+    const Vec3 n = i % 17 == 0 ? Vec3{ 0, 0, 0 } : Normalized(random3); // some constant cells
+    records.push_back({ { float(n.X), float(n.Y), float(n.Z) }, std::int32_t(i % 256) });
+  }
+  for (double power : { 100.0, 7.5, 0.0 })
+    for (double specular : { 0.3, 0.0 })
+    {
+      ShadingParameters parameters;
+      parameters.Enabled = true;
+      parameters.Ambient = 0.1;
+      parameters.Specular = specular;
+      parameters.SpecularPower = power;
+      const WorldLights lights(parameters, lattice);
+      for (std::size_t count : { records.size(), std::size_t(100) }) // with and without the table
+      {
+        const TileShading shading(lights, lattice, tile, count);
+        for (std::size_t i = 0; i < count; ++i)
+        {
+          const ShadingFactors a = shading.Factors(records[i]);
+          const ShadingFactors b =
+            lights.Factors(records[i], lattice, tile.X0, tile.Y0, tile.Width());
+          EXPECT_EQ(0, std::memcmp(&a, &b, sizeof a)) << "record " << i << ", power " << power;
+        }
+      }
+    }
+  ShadingParameters parameters;
+  parameters.SpecularPower = 100;
+  const WorldLights lights(parameters, lattice);
+  for (double nh : { 1.0, 0.999, 0.99, 0.9, 0.5, 1e-3 })
+    EXPECT_NEAR(lights.Highlight(nh), std::pow(nh, 100.0), 1e-14 * std::pow(nh, 100.0) + 1e-300);
 }
 
 // The factors of one sample by hand: a normal along the headlight gives Ambient + Diffuse and,

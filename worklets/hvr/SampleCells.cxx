@@ -42,10 +42,10 @@ struct TileTimes
 void ComputeShadingFactors(const WorldLights& lights, const SampleLattice& lattice,
   const PixelWindow& tile, TileSampleBuffer& buffer)
 {
+  const TileShading shading(lights, lattice, tile, buffer.Records.size());
   buffer.Factors.resize(buffer.Records.size());
   for (std::size_t i = 0; i < buffer.Records.size(); ++i)
-    buffer.Factors[i] =
-      lights.Factors(buffer.Records[i], lattice, tile.X0, tile.Y0, tile.Width());
+    buffer.Factors[i] = shading.Factors(buffer.Records[i]);
 }
 
 // The hot loop of every pass: sample one tile's cells, then build its partial composites. Built
@@ -356,9 +356,10 @@ TileTimes TerminatedSampleTile(const TetMesh& mesh, const std::uint32_t* cells,
 void ShadeSegments(const WorldLights& lights, const std::vector<ShadingRecord>& records,
   const SampleLattice& keys, const PixelWindow& tile, PartialComposite* segments)
 {
+  const TileShading shading(lights, keys, tile, records.size());
   for (std::size_t i = 0; i < records.size(); ++i)
   {
-    const ShadingFactors s = lights.Factors(records[i], keys, tile.X0, tile.Y0, tile.Width());
+    const ShadingFactors s = shading.Factors(records[i]);
     PartialComposite& p = segments[i];
     p.R = p.R * s.Diffuse[0] + s.Specular[0] * p.A;
     p.G = p.G * s.Diffuse[1] + s.Specular[1] * p.A;

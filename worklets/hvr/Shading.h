@@ -30,6 +30,7 @@
 // direction is the view direction at the image centre, the two agree there.
 
 #include "Math.h"
+#include "PixelWindow.h"
 #include "SampleLattice.h"
 
 #include <cmath>
@@ -107,6 +108,10 @@ struct WorldLights
     , Diffuse(shading.Diffuse)
     , Specular(shading.Specular)
     , SpecularPower(shading.SpecularPower)
+    , WholePower(shading.SpecularPower >= 0.0 && shading.SpecularPower <= 4096.0 &&
+          shading.SpecularPower == std::floor(shading.SpecularPower)
+        ? int(shading.SpecularPower)
+        : -1)
   {
     for (const DirectionalLight& light : shading.Lights)
     {
@@ -122,19 +127,49 @@ struct WorldLights
   /// eye).
   ShadingFactors Factors(const Vec3& n, const Vec3& v) const
   {
+    return this->FactorsWith(n, [&](std::size_t l) { return this->HalfVector(l, v); });
+  }
+
+  /// The factors of a record of the tile whose first pixel is (x0, y0) and width width.
+  ShadingFactors Factors(
+    const ShadingRecord& r, const SampleLattice& lattice, int x0, int y0, int width) const
+  {
+    const Vec3 n{ r.Normal[0], r.Normal[1], r.Normal[2] };
+    if (this->Specular == 0.0)
+      return this->FactorsWith(n, [](std::size_t) { return Vec3{ 0, 0, 0 }; }); // no half vector
+    return this->Factors(n, ViewDirection(lattice, x0 + r.Local % width, y0 + r.Local / width));
+  }
+
+  /// The unit vector towards the eye along the ray of pixel (x, y).
+  static Vec3 ViewDirection(const SampleLattice& lattice, int x, int y)
+  {
+    return Normalized(-1.0 * lattice.RayDirection(x, y));
+  }
+
+  /// Light l's half vector for view direction v, (L + V) / |L + V|.
+  Vec3 HalfVector(std::size_t l, const Vec3& v) const
+  {
+    return Normalized(this->Lights[l].Direction + v);
+  }
+
+  /// The factors for unit normal n (or zero), with half(l) the half vector of light l (read only
+  /// when Specular is not 0).
+  template <typename Half>
+  ShadingFactors FactorsWith(const Vec3& n, const Half& half) const
+  {
     double diffuse[3] = { 0, 0, 0 }, specular[3] = { 0, 0, 0 };
     if (Dot(n, n) > 0.0)
-      for (const DirectionalLight& light : this->Lights)
+      for (std::size_t l = 0; l < this->Lights.size(); ++l)
       {
+        const DirectionalLight& light = this->Lights[l];
         const double nl = Dot(n, light.Direction);
         const double side = nl < 0.0 ? -1.0 : 1.0; // two-sided: the normal faces the light
         for (int c = 0; c < 3; ++c)
           diffuse[c] += light.Color[c] * side * nl;
         if (this->Specular == 0.0)
           continue; // ParaView's default: no highlight to compute
-        const Vec3 half = Normalized(light.Direction + v);
-        const double nh = side * Dot(n, half);
-        const double highlight = nh > 0.0 ? std::pow(nh, this->SpecularPower) : 0.0;
+        const double nh = side * Dot(n, half(l));
+        const double highlight = nh > 0.0 ? this->Highlight(nh) : 0.0;
         for (int c = 0; c < 3; ++c)
           specular[c] += light.Color[c] * highlight;
       }
@@ -147,17 +182,73 @@ struct WorldLights
     return f;
   }
 
-  /// The factors of a record of the tile whose first pixel is (x0, y0) and width width.
-  ShadingFactors Factors(
-    const ShadingRecord& r, const SampleLattice& lattice, int x0, int y0, int width) const
+  /// nh^SpecularPower for 0 < nh <= 1. A whole power (ParaView's default 100 among them) is
+  /// taken by squaring, in at most 2 log2(p) multiplications, where std::pow took about 15 ns a
+  /// call, for each light of each cell-pixel pair. Its rounding differs from std::pow's by a few
+  /// units in the last place of the double, far below the float factor's.
+  double Highlight(double nh) const
   {
-    const int x = x0 + r.Local % width, y = y0 + r.Local / width;
-    const Vec3 v = Normalized(-1.0 * lattice.RayDirection(x, y));
-    return this->Factors(Vec3{ r.Normal[0], r.Normal[1], r.Normal[2] }, v);
+    if (this->WholePower < 0)
+      return std::pow(nh, this->SpecularPower);
+    double result = 1.0, square = nh;
+    for (int p = this->WholePower; p != 0; p >>= 1)
+    {
+      if (p & 1)
+        result *= square;
+      square *= square;
+    }
+    return result;
   }
 
   double Ambient, Diffuse, Specular, SpecularPower;
+  /// SpecularPower when it is a whole number up to 4096, else -1 (Highlight calls std::pow).
+  int WholePower = -1;
   std::vector<DirectionalLight> Lights;
+};
+
+/// The factors of the records of one tile, with each pixel's half vectors computed once: a tile
+/// of TileSize^2 pixels has thousands of cell-pixel pairs, and normalising L + V for each light of
+/// each pair cost more than the rest of its factors. The numbers are Factors(record, ...)'s, from
+/// the same operations.
+class TileShading
+{
+public:
+  TileShading(const WorldLights& lights, const SampleLattice& lattice, const PixelWindow& tile,
+    std::size_t records)
+    : Lights(lights)
+    , Lattice(lattice)
+    , Tile(tile)
+  {
+    // Only where there are more pairs than pixels, and a highlight to compute.
+    const std::size_t pixels = std::size_t(tile.Width()) * std::size_t(tile.Height());
+    if (lights.Specular == 0.0 || records < pixels)
+      return;
+    const std::size_t count = lights.Lights.size();
+    this->Halves.resize(pixels * count);
+    for (std::size_t local = 0; local < pixels; ++local)
+    {
+      const Vec3 v = WorldLights::ViewDirection(lattice, tile.X0 + int(local) % tile.Width(),
+        tile.Y0 + int(local) / tile.Width());
+      for (std::size_t l = 0; l < count; ++l)
+        this->Halves[local * count + l] = lights.HalfVector(l, v);
+    }
+  }
+
+  ShadingFactors Factors(const ShadingRecord& r) const
+  {
+    if (this->Halves.empty())
+      return this->Lights.Factors(r, this->Lattice, this->Tile.X0, this->Tile.Y0,
+        this->Tile.Width());
+    const Vec3* halves = &this->Halves[std::size_t(r.Local) * this->Lights.Lights.size()];
+    return this->Lights.FactorsWith(Vec3{ r.Normal[0], r.Normal[1], r.Normal[2] },
+      [halves](std::size_t l) { return halves[l]; });
+  }
+
+private:
+  const WorldLights& Lights;
+  const SampleLattice& Lattice;
+  PixelWindow Tile;
+  std::vector<Vec3> Halves; ///< pixel after pixel, the lights' half vectors
 };
 
 /// The unit gradient of a tetrahedron's linear scalar (zero when it is constant), from its
