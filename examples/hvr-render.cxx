@@ -103,6 +103,11 @@ order ray casting. With no --input it renders the built-in MRI head as tetrahedr
                         work, chosen for each frame, or equal rectangles (the same image)
   --virtual-ranks N     render as N ranks in this one process (up to 8192): the same phases,
                         exchange, counts and per-rank timings as N MPI ranks
+  --exchange E          auto | direct | per-node (default auto): the exchange from rank to
+                        rank, or through the nodes (within the node, between nodes, within
+                        the node) where that saves more message latency than its copies cost
+  --ranks-per-node R    consecutive ranks sharing a node (default: the MPI ranks' shared-
+                        memory nodes; 12 for virtual ranks); lets one machine act as nodes
   --concurrent-ranks C   virtual ranks that run at once, each on one thread (default 1: one
                         after another on --threads threads); the same image and counts; the
                         per-rank CPU times are then each rank's thread CPU time

@@ -44,7 +44,10 @@ the paper's machine (the Cray XC30 Edison and its Aries network; the source is p
   --modes M,M,...       object, image, hybrid (default all three)
   --cameras C,C,...     camera presets, each rendered in turn (default: --camera's)
   --tiles T,T,...       work, equal: the image tiles, each in turn (default work)
-  --ranks-per-node R    ranks sharing one node's network interface (default 12)
+  --ranks-per-node R    ranks sharing one node and its network interface (default 12): the
+                        virtual ranks' nodes, for the exchange through the nodes and the model
+  --exchange E          auto, direct, per-node (default auto): the exchange from rank to rank,
+                        or through the nodes (within the node, between nodes, within the node)
   --latency S           seconds a message (default 1.3e-6)
   --link-bandwidth B    bytes/s of one rank's messages between nodes (default 10e9)
   --injection-bandwidth B  bytes/s through one node's interface (default 10e9)
@@ -289,8 +292,6 @@ int main(int argc, char* argv[])
         scale.FitCosts = value();
       else if (a == "--repeats")
         scale.Repeats = hvr::commandline::Integer(value(), a, 1);
-      else if (a == "--ranks-per-node")
-        scale.Model.RanksPerNode = hvr::commandline::Integer(value(), a, 1);
       else if (a == "--latency")
         scale.Model.Latency = positive(value());
       else if (a == "--link-bandwidth")
@@ -312,6 +313,10 @@ int main(int argc, char* argv[])
     }
     if (options.Timings.empty())
       options.Timings = "hvr-scale.json";
+    // The virtual ranks' nodes are the model's.
+    if (options.RanksPerNode > 0)
+      scale.Model.RanksPerNode = options.RanksPerNode;
+    options.RanksPerNode = scale.Model.RanksPerNode;
     scale.Tiles = Words(options.Tiles);
     for (const std::string& t : scale.Tiles)
       hvr::ParseTileSizing(t.c_str());
@@ -485,7 +490,8 @@ int main(int argc, char* argv[])
         << ", \"injection_bandwidth\": " << Json(m.InjectionBandwidth)
         << ", \"shared_memory_bandwidth\": " << Json(m.SharedMemoryBandwidth)
         << ", \"compute_factor\": " << Json(m.ComputeFactor)
-        << ", \"ranks_per_node\": " << m.RanksPerNode << ",\n    \"source\": " << Quoted(m.Source)
+        << ", \"ranks_per_node\": " << m.RanksPerNode << ", \"exchange\": " << Quoted(options.Exchange)
+        << ",\n    \"source\": " << Quoted(m.Source)
         << "},\n  \"scene\": {\"input\": "
         << Quoted(options.Input.empty() ? "built-in head" : options.Input)
         << ", \"mri_stride\": " << options.Stride << ", \"camera\": \"" << options.Camera

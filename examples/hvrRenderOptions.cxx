@@ -102,6 +102,10 @@ RenderOptions ParseRenderOptions(int argc, char* argv[], const ExtraOption& extr
       o.Decomposition = value();
     else if (a == "--tiles")
       o.Tiles = value();
+    else if (a == "--exchange")
+      o.Exchange = value();
+    else if (a == "--ranks-per-node")
+      o.RanksPerNode = commandline::Integer(value(), a, 1);
     else if (a == "--refine")
       o.Refine = commandline::Integer(value(), a, 0);
     else if (a == "--virtual-ranks")
@@ -138,6 +142,11 @@ void Configure(vtkHybridVolumeRenderer* filter, const RenderOptions& o)
     throw Error("--threads must be 0 (all cores) or more");
   filter->SetSmallCellThreshold(o.Threshold);
   filter->SetTileSizing(int(ParseTileSizing(o.Tiles.c_str())));
+  const ExchangeRouting routing = ParseExchangeRouting(o.Exchange);
+  filter->SetExchange(routing == ExchangeRouting::Direct ? vtkHybridVolumeRenderer::EXCHANGE_DIRECT
+      : routing == ExchangeRouting::PerNode              ? vtkHybridVolumeRenderer::EXCHANGE_PER_NODE
+                                                         : vtkHybridVolumeRenderer::EXCHANGE_AUTO);
+  filter->SetRanksPerNode(o.RanksPerNode);
   filter->SetSamplesPerRay(o.SamplesPerRay);
   filter->SetIntegrationMode(int(ParseIntegrationMode(o.Integration)));
   if (!(o.ErrorTarget >= 0 && o.ErrorTarget < 1))

@@ -20,6 +20,10 @@ struct RenderOptions
   std::string Camera = "mid-zoom", Mode = "hybrid", Device = "tbb", Decomposition = "contiguous";
   std::string Integration = "sampled";
   std::string Tiles = "work"; ///< --tiles equal|work (hvr::ParseTileSizing)
+  std::string Exchange = "auto"; ///< --exchange auto|direct|per-node (hvr::ParseExchangeRouting)
+  /// --ranks-per-node R: consecutive ranks sharing a node; 0: the MPI ranks' own nodes, or the
+  /// scale model's 12 for virtual ranks
+  int RanksPerNode = 0;
   int Stride = 5, SamplesPerRay = 1000, Width = 512, Height = 512, Threads = 0, VirtualRanks = 0;
   int Refine = 0; ///< times the input's tetrahedra are each cut into 8 (hvrRefine.h)
   /// --concurrent-ranks N: virtual ranks run at once, one thread each; 0: the program's default

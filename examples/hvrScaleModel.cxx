@@ -2,6 +2,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "hvrScaleModel.h"
 
+#include "hvr/NodeExchange.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -15,7 +17,7 @@ NetworkModel NetworkModel::Edison()
   m.LinkBandwidth = 10.0e9;
   m.InjectionBandwidth = 10.0e9;
   m.SharedMemoryBandwidth = 5.0e9;
-  m.RanksPerNode = 12;
+  m.RanksPerNode = EdisonRanksPerNode;
   m.Source = "Cray XC30 Edison, Aries network: about 1.3 us MPI latency and 10 GB/s injection "
              "bandwidth a node (B. Alverson, E. Froese, L. Kaplan, D. Roweth, \"Cray XC Series "
              "Network\", Cray Inc. white paper WP-Aries01-1112, 2012); 12 cores a node (the "
@@ -32,14 +34,6 @@ struct Traffic
   double InterOut = 0, InterIn = 0, IntraOut = 0, IntraIn = 0; // bytes
 };
 
-/// ceil(log2 n) for n >= 1.
-double Steps(int n)
-{
-  int steps = 0;
-  while ((1 << steps) < n)
-    ++steps;
-  return double(steps);
-}
 } // namespace
 
 std::vector<ModelledRank> ModelRanks(const std::vector<RankFigures>& figures,
@@ -70,9 +64,7 @@ std::vector<ModelledRank> ModelRanks(const std::vector<RankFigures>& figures,
       out[r].Phases[p] = model.ComputeFactor * f.CpuSeconds[p] * (1.0 - moving);
     }
   }
-  const double countsAllToAll = n > 1
-    ? Steps(n) * model.Latency + 8.0 * n * Steps(n) / 2.0 / model.LinkBandwidth
-    : 0.0;
+  const double countsAllToAll = CountsAllToAllSeconds(n, model.Latency, model.LinkBandwidth);
   for (int round = 0; round < rounds; ++round)
   {
     std::vector<Traffic> ranks(n);

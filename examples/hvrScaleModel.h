@@ -7,7 +7,9 @@
 // kernels with one thread (one core of a node); what the ranks send each other is priced by a
 // network model instead, since in one process it only moved in memory.
 //
-// The network model, for one exchange round (the partial composites, then the large cells):
+// The network model, for one exchange round (the partial composites, then the large cells; each
+// is three rounds through the nodes, hvr/NodeExchange.h, whose messages the log holds as they
+// went, within a node or between nodes):
 //   - the counts go first, an all-to-all of 8 bytes a pair: ceil(log2 N) steps of Latency plus
 //     the N * 8 * ceil(log2 N) / 2 bytes a Bruck all-to-all moves, at LinkBandwidth;
 //   - then rank r spends Latency for each message it sends or receives, whichever is more, plus

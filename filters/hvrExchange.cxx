@@ -61,7 +61,7 @@ void AgreeOnAllocation(Ranks& ranks, Allocate&& allocate)
 }
 } // namespace
 
-DirectSend::DirectSend(vtkMultiProcessController* controller)
+DirectSend::DirectSend(vtkMultiProcessController* controller, int ranksPerNode)
 {
   auto* mpi = controller ? vtkMPICommunicator::SafeDownCast(controller->GetCommunicator()) : nullptr;
   if (!mpi)
@@ -69,6 +69,28 @@ DirectSend::DirectSend(vtkMultiProcessController* controller)
   this->LocalRank = controller->GetLocalProcessId();
   this->Ranks = controller->GetNumberOfProcesses();
   this->Communicator = mpi->GetMPIComm()->GetHandle();
+  if (ranksPerNode > 0)
+  {
+    this->PerNode = std::min(ranksPerNode, this->Ranks);
+    return;
+  }
+  // The shared-memory group of this rank: its first rank and its size. They are nodes of
+  // consecutive ranks when every group starts at a multiple of the largest size and holds that
+  // many ranks, or runs to the last rank.
+  MPI_Comm comm = Comm(this->Communicator), node;
+  Check(MPI_Comm_split_type(comm, MPI_COMM_TYPE_SHARED, this->LocalRank, MPI_INFO_NULL, &node),
+    "MPI_Comm_split_type");
+  int size = 1, index = 0, first = this->LocalRank, largest = 1;
+  MPI_Comm_size(node, &size);
+  MPI_Comm_rank(node, &index);
+  const int status = MPI_Allreduce(MPI_IN_PLACE, &first, 1, MPI_INT, MPI_MIN, node);
+  MPI_Comm_free(&node);
+  Check(status, "MPI_Allreduce");
+  Check(MPI_Allreduce(&size, &largest, 1, MPI_INT, MPI_MAX, comm), "MPI_Allreduce");
+  int consecutive = first + index == this->LocalRank && first % largest == 0 &&
+    (size == largest || first + size == this->Ranks);
+  Check(MPI_Allreduce(MPI_IN_PLACE, &consecutive, 1, MPI_INT, MPI_MIN, comm), "MPI_Allreduce");
+  this->PerNode = consecutive ? largest : 1;
 }
 
 void DirectSend::Exchange(const std::vector<Outbox>& outboxes, std::size_t itemBytes,

@@ -8,6 +8,10 @@
 // is one MPI_Isend matched by one MPI_Irecv (split in pieces of at most INT_MAX items, MPI's
 // count type). Nothing is sent to a rank that has nothing coming.
 //
+// The nodes are the shared-memory groups of MPI_Comm_split_type(MPI_COMM_TYPE_SHARED) where
+// they hold consecutive ranks, the same number each (the last may hold fewer); else 1 a node,
+// which routes every exchange directly.
+//
 // It speaks MPI directly rather than through vtkCommunicator because the latter has no
 // all-to-all, and the counts exchange is the one collective the direct send needs.
 
@@ -24,12 +28,14 @@ class HVRFILTERS_EXPORT DirectSend : public Ranks
 {
 public:
   /// Throws hvr::Error when the controller is not an MPI controller. (One process without MPI
-  /// is VirtualRanks(1).)
-  explicit DirectSend(vtkMultiProcessController* controller);
+  /// is VirtualRanks(1).) ranksPerNode > 0 sets the nodes (so that ranks on one machine can act
+  /// as several nodes); 0 finds them.
+  explicit DirectSend(vtkMultiProcessController* controller, int ranksPerNode = 0);
 
   int Size() const override { return this->Ranks; }
   int LocalCount() const override { return 1; }
   int Rank(int) const override { return this->LocalRank; }
+  int RanksPerNode() const override { return this->PerNode; }
 
   void Exchange(const std::vector<Outbox>& outboxes, std::size_t itemBytes,
     std::vector<ExchangeCounters>& counters, const Inbox& inbox) override;
@@ -45,6 +51,7 @@ private:
   void* Communicator = nullptr; ///< the MPI_Comm, kept opaque so this header needs no MPI
   int LocalRank = 0;
   int Ranks = 1;
+  int PerNode = 1;
 };
 
 } // namespace hvr

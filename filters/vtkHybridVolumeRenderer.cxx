@@ -11,6 +11,7 @@
 #include "hvr/ErrorEstimate.h"
 #include "hvr/ProcessMemory.h"
 #include "hvr/Render.h"
+#include "hvr/NodeExchange.h"
 #include "hvr/VirtualRanks.h"
 
 #include <vtkCamera.h>
@@ -246,9 +247,13 @@ int vtkHybridVolumeRenderer::RequestData(
   try
   {
     if (processes > 1)
-      ranks = std::make_unique<hvr::DirectSend>(controller);
+      ranks = std::make_unique<hvr::DirectSend>(controller, this->RanksPerNode);
     else
-      ranks = std::make_unique<hvr::VirtualRanks>(std::max(1, this->VirtualRanks));
+      ranks = std::make_unique<hvr::VirtualRanks>(std::max(1, this->VirtualRanks),
+        this->RanksPerNode > 0 ? this->RanksPerNode : hvr::EdisonRanksPerNode);
+    ranks->SetRouting(this->Exchange == EXCHANGE_DIRECT ? hvr::ExchangeRouting::Direct
+        : this->Exchange == EXCHANGE_PER_NODE           ? hvr::ExchangeRouting::PerNode
+                                                        : hvr::ExchangeRouting::Auto);
   }
   catch (const std::exception& e)
   {
@@ -793,6 +798,8 @@ void vtkHybridVolumeRenderer::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "TileSizing: " << this->TileSizing << "\n";
   os << indent << "VirtualRanks: " << this->VirtualRanks << "\n";
   os << indent << "ConcurrentRanks: " << this->ConcurrentRanks << "\n";
+  os << indent << "Exchange: " << this->Exchange << "\n";
+  os << indent << "RanksPerNode: " << this->RanksPerNode << "\n";
   os << indent << "RayEndDepths: " << this->RayEndDepths << "\n";
   os << indent << "InputIsLocalPiece: " << this->InputIsLocalPiece << "\n";
   os << indent << "Background: " << this->Background[0] << " " << this->Background[1] << " "

@@ -307,6 +307,31 @@ public:
   vtkGetMacro(VirtualRanks, int);
   ///@}
 
+  enum ExchangeRoutings
+  {
+    EXCHANGE_AUTO = 0,
+    EXCHANGE_DIRECT = 1,
+    EXCHANGE_PER_NODE = 2
+  };
+
+  ///@{
+  /// How the exchange goes between the ranks (hvr/NodeExchange.h). EXCHANGE_AUTO (default): through
+  /// the nodes where there is more than one node and the message latency it saves outweighs the
+  /// copies it adds, else directly. EXCHANGE_DIRECT: one message from each rank to each rank it
+  /// has partial composites or cells for (paper 3.3.2). EXCHANGE_PER_NODE: within the node,
+  /// between nodes, within the node. The image is the same either way.
+  vtkSetClampMacro(Exchange, int, EXCHANGE_AUTO, EXCHANGE_PER_NODE);
+  vtkGetMacro(Exchange, int);
+  ///@}
+
+  ///@{
+  /// How many consecutive ranks share a node, for the exchange through the nodes. Default 0: the
+  /// MPI ranks' shared-memory nodes (MPI_Comm_split_type), and for virtual ranks 12, the nodes of
+  /// the scale model's machine (Edison). A value lets ranks on one machine act as several nodes.
+  vtkSetClampMacro(RanksPerNode, int, 0, 65536);
+  vtkGetMacro(RanksPerNode, int);
+  ///@}
+
   ///@{
   /// How many virtual ranks run at once, each on one thread of its own with its kernels on that
   /// thread alone (hvr/PhaseTimer.h); the steps the ranks make together then run on one thread
@@ -390,6 +415,8 @@ protected:
   int TileSizing = TILES_BY_WORK;
   int VirtualRanks = 0;
   int ConcurrentRanks = 1;
+  int Exchange = EXCHANGE_AUTO;
+  int RanksPerNode = 0;
   double MemoryLimit = 0.0;
   vtkFloatArray* RayEndDepths = nullptr;
   bool InputIsLocalPiece = false;

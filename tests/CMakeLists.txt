@@ -3,7 +3,7 @@
 add_executable(UnitTestWorklets worklets/UnitTestRenderer.cxx worklets/UnitTestImageTiling.cxx
   worklets/UnitTestExactIntegration.cxx worklets/UnitTestHardCases.cxx worklets/UnitTestEffects.cxx
   worklets/UnitTestDevice.cxx
-  worklets/UnitTestCostFit.cxx worklets/UnitTestOcclusionCulling.cxx)
+  worklets/UnitTestCostFit.cxx worklets/UnitTestOcclusionCulling.cxx worklets/UnitTestNodeExchange.cxx)
 target_link_libraries(UnitTestWorklets PRIVATE hvrWorklets GTest::gtest_main)
 gtest_discover_tests(UnitTestWorklets DISCOVERY_TIMEOUT 60 TEST_PREFIX "UnitTestWorklets.")
 

@@ -11,6 +11,7 @@ add_library(hvrWorklets STATIC
   hvr/Exchange.cxx
   hvr/Gather.cxx
   hvr/ImageTiling.cxx
+  hvr/NodeExchange.cxx
   hvr/PhaseTimer.cxx
   hvr/Render.cxx
   hvr/SampleCells.cxx

@@ -107,3 +107,35 @@ TEST(ScaleModel, ComputeFactorScalesTheComputeAndNotTheNetwork)
     EXPECT_NEAR(scaled[r].Phases[F::TotalSeconds] - plain[r].Phases[F::TotalSeconds], 0.05, 1e-15);
   }
 }
+
+TEST(ScaleModel, TheThreeRoundsThroughTheNodesPriceEachMessageAtItsOwnBandwidth)
+{
+  // The messages of NodeExchange.ThreePhasesOfOneSenderWorkedOutByHand: rank 0 has one 16-byte
+  // item for each of ranks 1, 2 and 3; two ranks a node. Through the nodes: 104 bytes within
+  // node 0, 72 from rank 1 to rank 3 between the nodes, 40 within node 1.
+  NetworkModel model;
+  model.Latency = 1.0;
+  model.LinkBandwidth = 1000.0;
+  model.InjectionBandwidth = 500.0;
+  model.SharedMemoryBandwidth = 2000.0;
+  model.RanksPerNode = 2;
+  const std::vector<F> figures(4);
+  const std::vector<double> tiles(4, 0.0);
+  const std::vector<VirtualRanks::Message> perNode = {
+    { 0, 1, 0, 104 }, { 1, 3, 1, 72 }, { 3, 2, 2, 40 } };
+  const std::vector<ModelledRank> m = ModelRanks(figures, perNode, tiles, model);
+  // Each of the three rounds' counts: 2 latencies + 4 * 8 * 2 / 2 bytes.
+  const double counts = 2.0 + 32.0 / 1000.0;
+  // Round 0: 1 + 104 / 2000 at both ends. Round 1: 72 bytes through each node's interface,
+  // 72 / 500, on every rank of both nodes, and a latency at each end. Round 2: 1 + 40 / 2000.
+  const double expected[4] = { 3 * counts + 1.052 + 0.144, 3 * counts + 1.052 + 1.144,
+    3 * counts + 0.144 + 1.02, 3 * counts + 1.144 + 1.02 };
+  for (int r = 0; r < 4; ++r)
+    EXPECT_NEAR(m[r].ExchangeNetwork, expected[r], 1e-12) << r;
+  // Direct, in the model's two rounds: rank 0 pays three latencies, its node's 32 bytes out at
+  // 500 B/s and its 16 bytes within the node at 2000 B/s.
+  const std::vector<VirtualRanks::Message> direct = {
+    { 0, 1, 0, 16 }, { 0, 2, 0, 16 }, { 0, 3, 0, 16 } };
+  EXPECT_NEAR(ModelRanks(figures, direct, tiles, model)[0].ExchangeNetwork,
+    2 * counts + 3 + 32.0 / 500 + 16.0 / 2000, 1e-12);
+}

@@ -91,6 +91,8 @@ struct Settings
   /// (EarlyRayTermination.Filter*).
   int EarlyRayTermination = vtkHybridVolumeRenderer::EARLY_RAY_TERMINATION_OFF;
   int TileSizing = vtkHybridVolumeRenderer::TILES_BY_WORK;
+  int Exchange = vtkHybridVolumeRenderer::EXCHANGE_AUTO;
+  int RanksPerNode = 0; ///< 0: the machine's nodes (MPI), 12 (virtual ranks)
 };
 
 inline void ErrorToString(vtkObject*, unsigned long, void* self, void* data)
@@ -115,6 +117,8 @@ inline Rendered RunFilter(vtkHybridVolumeRenderer* filter, vtkDataObject* data, 
   filter->SetConcurrentRanks(s.ConcurrentRanks);
   filter->SetEarlyRayTermination(s.EarlyRayTermination);
   filter->SetTileSizing(s.TileSizing);
+  filter->SetExchange(s.Exchange);
+  filter->SetRanksPerNode(s.RanksPerNode);
   vtkNew<vtkPiecewiseFunction> constant;
   if (s.ConstantOpacity > 0)
   {

@@ -305,6 +305,58 @@ TEST(Distributed, VirtualRanksMatchMpiRanksInImageAndEveryCount)
   ExpectVirtualRanksMatchMpiRanks(MriHead(10), head);
 }
 
+/// The exchange through the nodes, with 2 ranks a node (so that ranks on one machine act as
+/// nodes: ranks 0 and 1 on node 0, 2 and 3 on node 1, a lone rank 2 at 3 ranks): N MPI ranks
+/// give the image and every count of every rank that N virtual ranks with the same nodes give,
+/// and the image of a direct send, bitwise, with the same items sent and received. With one
+/// node (1 or 2 ranks) it is the direct send exactly, every count included.
+TEST(Distributed, ExchangeThroughTheNodesMatchesVirtualRanksAndTheDirectSend)
+{
+  vtkNew<vtkDummyController> alone;
+  int count = 0;
+  const char* const* names = vtkHybridVolumeRenderer::TimingMetricNames(count);
+  const bool nodes = RankCount() > 2;
+  auto fire = FireRoom();
+  for (int mode : { vtkHybridVolumeRenderer::OBJECT_ORDER, vtkHybridVolumeRenderer::HYBRID,
+         vtkHybridVolumeRenderer::IMAGE_ORDER })
+  {
+    SCOPED_TRACE("mode " + std::to_string(mode));
+    Settings s;
+    s.Array = "t";
+    s.Mode = mode;
+    s.Threshold = 16;
+    s.Decomposition = vtkHybridVolumeRenderer::DECOMPOSITION_ROUND_ROBIN;
+    s.RanksPerNode = 2;
+    s.Exchange = vtkHybridVolumeRenderer::EXCHANGE_DIRECT;
+    const Rendered direct = RunFilter(fire, s);
+    s.Exchange = vtkHybridVolumeRenderer::EXCHANGE_PER_NODE;
+    const Rendered perNode = RunFilter(fire, s);
+    ASSERT_TRUE(direct.Ok && perNode.Ok) << direct.Error << perNode.Error;
+    if (Rank() != 0)
+      continue;
+    s.VirtualRanks = RankCount();
+    const Rendered virtualRanks = RunFilter(fire, s, alone);
+    ASSERT_TRUE(virtualRanks.Ok) << virtualRanks.Error;
+    EXPECT_EQ(perNode.Rgba, direct.Rgba);
+    EXPECT_EQ(virtualRanks.Rgba, perNode.Rgba);
+    EXPECT_GT(Total(direct.Rgba), 0.0);
+    for (int m = RankFigures::PhaseCount; m < count; ++m)
+    {
+      SCOPED_TRACE(names[m]);
+      EXPECT_EQ(virtualRanks.PerRank(names[m]), perNode.PerRank(names[m]));
+      const std::string name = names[m];
+      if (!nodes ||
+        (name.find("Bytes") == std::string::npos && name.find("Messages") == std::string::npos))
+        EXPECT_EQ(perNode.PerRank(names[m]), direct.PerRank(names[m]));
+    }
+    // Through two nodes the bundles' heads travel too, and what crosses between ranks arrives.
+    if (nodes)
+      EXPECT_GT(perNode.Sum("BytesSent"), direct.Sum("BytesSent"));
+    EXPECT_EQ(perNode.Sum("BytesSent"), perNode.Sum("BytesReceived"));
+    EXPECT_EQ(perNode.Sum("MessagesSent"), perNode.Sum("MessagesReceived"));
+  }
+}
+
 /// A rank converts only its share of a whole input: its tetrahedra and, for a contiguous split
 /// of an image, its slab's points and one layer more; the shares add up to the whole.
 TEST(Distributed, EachRankHoldsOnlyItsShareOfAWholeInput)

@@ -10,7 +10,9 @@
 //     once, PhaseTimer.h) on the real kernels, their messages moved in memory and counted
 //     exactly; one virtual rank is the one-process render.
 // A process runs LocalCount() of the Size() ranks; every per-rank argument below is a vector with
-// one entry per local rank, in the order of Rank(local).
+// one entry per local rank, in the order of Rank(local). The ranks sit on nodes in order,
+// RanksPerNode() a node; the exchange by owner (ExchangeItems) goes either straight from rank to
+// rank (Exchange, a direct send) or through the nodes (NodeExchange.h), as Routing() says.
 
 #include <algorithm>
 #include <cstddef>
@@ -43,6 +45,17 @@ enum class Reduction
   Maximum
 };
 
+/// How the exchange by owner is routed (NodeExchange.h).
+enum class ExchangeRouting
+{
+  Auto,   ///< per node where there is more than one node and the latency saved outweighs the copies
+  Direct, ///< one message from each rank to each rank it has items for (paper 3.3.2)
+  PerNode ///< through the nodes: within the node, between nodes, within the node
+};
+
+/// "auto", "direct" or "per-node"; throws hvr::Error on anything else.
+ExchangeRouting ParseExchangeRouting(const std::string& name);
+
 class Ranks
 {
 public:
@@ -54,6 +67,14 @@ public:
   virtual int LocalCount() const = 0;
   /// The rank id of local rank `local`.
   virtual int Rank(int local) const = 0;
+  /// How many consecutive ranks share a node: rank r is on node r / RanksPerNode() (the last node
+  /// may hold fewer). 1 where the nodes are unknown.
+  virtual int RanksPerNode() const = 0;
+
+  /// How ExchangeItems routes the exchange by owner (default Auto). The image and the items every
+  /// rank receives, in their order, are the same for every routing.
+  void SetRouting(ExchangeRouting routing) { this->Routing = routing; }
+  ExchangeRouting GetRouting() const { return this->Routing; }
 
   /// Where a local rank's received items go: inbox(local, items) returns room for that many
   /// items, called once for each local rank before anything is written there (from more than
@@ -92,7 +113,16 @@ public:
 
   /// Waits for every rank, so one rank's waiting is kept out of the next phase's time.
   virtual void Barrier() = 0;
+
+private:
+  ExchangeRouting Routing = ExchangeRouting::Auto;
 };
+
+/// The exchange by owner, routed as ranks.GetRouting() says (NodeExchange.cxx): the arguments
+/// and the result of Ranks::Exchange. Items Sent and Received count end to end, as a direct send
+/// counts them; bytes and messages are those the routing transmits.
+void ExchangeByOwner(Ranks& ranks, const std::vector<Outbox>& outboxes, std::size_t itemBytes,
+  std::vector<ExchangeCounters>& counters, const Ranks::Inbox& inbox);
 
 /// "rank 2: " for one failing rank, "ranks 1, 2 failed; rank 1: " for several (failed[r] != 0
 /// where rank r failed; at least one did).
@@ -138,7 +168,7 @@ std::vector<std::vector<T>> ExchangeItems(Ranks& ranks, const std::vector<std::v
     outboxes[i].Counts = counts[i].data();
   }
   std::vector<std::vector<T>> received(packed.size());
-  ranks.Exchange(outboxes, sizeof(T), counters, [&](int local, std::uint64_t items) {
+  ExchangeByOwner(ranks, outboxes, sizeof(T), counters, [&](int local, std::uint64_t items) {
     received[std::size_t(local)].resize(items);
     return reinterpret_cast<unsigned char*>(received[std::size_t(local)].data());
   });

@@ -12,11 +12,14 @@
 namespace hvr
 {
 
-VirtualRanks::VirtualRanks(int count)
+VirtualRanks::VirtualRanks(int count, int ranksPerNode)
   : Count(count)
+  , PerNode(ranksPerNode)
 {
   if (count < 1)
     throw Error("the number of virtual ranks must be at least 1");
+  if (ranksPerNode < 1)
+    throw Error("the ranks a node holds must be at least 1");
 }
 
 void VirtualRanks::Exchange(const std::vector<Outbox>& outboxes, std::size_t itemBytes,

@@ -7,7 +7,9 @@
 // thread, between phases; an exchange moves each rank's outbox into its destinations'
 // inboxes in memory. Every message between two different ranks is logged with its size, so a
 // network model (the scale model of hvr-scale) can price the exchange a real machine would make.
-// With N = 1 it is the one-process render: nothing crosses between ranks.
+// With N = 1 it is the one-process render: nothing crosses between ranks. The ranks are placed on
+// nodes of ranksPerNode in order, for the exchange through the nodes (NodeExchange.h) and for
+// the network model that prices its messages.
 
 #include "Ranks.h"
 
@@ -25,12 +27,13 @@ public:
     std::uint64_t Bytes;
   };
 
-  /// Throws hvr::Error when count is below 1.
-  explicit VirtualRanks(int count);
+  /// Throws hvr::Error when count or ranksPerNode is below 1.
+  explicit VirtualRanks(int count, int ranksPerNode = 1);
 
   int Size() const override { return this->Count; }
   int LocalCount() const override { return this->Count; }
   int Rank(int local) const override { return local; }
+  int RanksPerNode() const override { return this->PerNode; }
 
   void Exchange(const std::vector<Outbox>& outboxes, std::size_t itemBytes,
     std::vector<ExchangeCounters>& counters, const Inbox& inbox) override;
@@ -49,6 +52,7 @@ public:
 
 private:
   int Count;
+  int PerNode;
   int Rounds = 0;
   bool LogMessages = true;
   std::vector<Message> Log;
