@@ -435,7 +435,13 @@ int main(int argc, char* argv[])
         for (int p = 0; p < F::PhaseCount; ++p)
           row += std::string(p ? ", " : "") + "\"" + F::Names[p] + "\": " +
             Json(modelled[slowestRank].Phases[p]);
-        row += "}, \"mean_phases\": {";
+        row += "}, \"slowest_rank_network\": {\"exchange\": " +
+          Json(modelled[slowestRank].ExchangeNetwork) + ", \"gather\": " +
+          Json(modelled[slowestRank].GatherNetwork) + ", \"messages_sent\": " +
+          Json(figures[slowestRank].Values[F::MessagesSent]) + ", \"messages_received\": " +
+          Json(figures[slowestRank].Values[F::MessagesReceived]) + ", \"bytes_sent\": " +
+          Json(figures[slowestRank].Values[F::BytesSent]) + "}";
+        row += ", \"mean_phases\": {";
         for (int p = 0; p < F::PhaseCount; ++p)
         {
           double mean = 0;

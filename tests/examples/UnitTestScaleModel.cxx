@@ -11,14 +11,24 @@
 using namespace hvr;
 using F = RankFigures;
 
-TEST(ScaleModel, SyntheticMessagesGiveTheHandWorkedTimes)
+namespace
+{
+/// Round numbers for the network, two ranks a node (node 0: ranks 0 and 1; node 1: 2 and 3).
+NetworkModel RoundNumbers()
 {
   NetworkModel model;
   model.Latency = 1.0;
   model.LinkBandwidth = 1000.0;
   model.InjectionBandwidth = 500.0;
   model.SharedMemoryBandwidth = 2000.0;
-  model.RanksPerNode = 2; // node 0: ranks 0 and 1; node 1: ranks 2 and 3
+  model.RanksPerNode = 2;
+  return model;
+}
+} // namespace
+
+TEST(ScaleModel, SyntheticMessagesGiveTheHandWorkedTimes)
+{
+  const NetworkModel model = RoundNumbers();
   std::vector<F> figures(4);
   for (F& f : figures)
   {
@@ -113,12 +123,7 @@ TEST(ScaleModel, TheThreeRoundsThroughTheNodesPriceEachMessageAtItsOwnBandwidth)
   // The messages of NodeExchange.ThreePhasesOfOneSenderWorkedOutByHand: rank 0 has one 16-byte
   // item for each of ranks 1, 2 and 3; two ranks a node. Through the nodes: 104 bytes within
   // node 0, 72 from rank 1 to rank 3 between the nodes, 40 within node 1.
-  NetworkModel model;
-  model.Latency = 1.0;
-  model.LinkBandwidth = 1000.0;
-  model.InjectionBandwidth = 500.0;
-  model.SharedMemoryBandwidth = 2000.0;
-  model.RanksPerNode = 2;
+  const NetworkModel model = RoundNumbers();
   const std::vector<F> figures(4);
   const std::vector<double> tiles(4, 0.0);
   const std::vector<VirtualRanks::Message> perNode = {
