@@ -5,9 +5,12 @@
 
 1. The check, where reality exists here: the same scene on 2 and 4 MPI ranks (one thread each,
    `mpiexec -n N hvr-render --threads 1`) and on 2 and 4 virtual ranks (`hvr-scale`). Every
-   per-rank count must be identical. Each rank's compute in each phase is its CPU time (a real
-   rank's process CPU time, a virtual rank's thread CPU time), which time-slicing does not
-   inflate when 4 ranks share 2 cores. Virtual ranks run as many at once as there are cores
+   per-rank count must be identical. Each rank's compute in each phase is the CPU time of the
+   one thread it computes on, on both sides (PhaseTimer.h: a process of one thread a rank times
+   its thread, not the process, whose other threads, MPI's and TBB's, do no work of the
+   rank's), which time-slicing does not inflate when 4 ranks share 2 cores. Both sides render
+   each mode as the first render of a new process after reading the input (hvr-scale one mode
+   a run, as hvr-render does): the same warm-up. Virtual ranks run as many at once as there are cores
    (hvr-scale --concurrent-ranks), while all real ranks run at once and share the memory
    system: the ratio measured / virtual over all judged phases (geometric mean) is the
    calibration factor of that rank
@@ -55,6 +58,8 @@ def main():
     parser.add_argument("--cameras", default="zoom-out,mid-zoom,zoom-in,inside")
     parser.add_argument("--check-camera", default="mid-zoom")
     parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--check-only", action="store_true",
+                        help="only part 1, the model against real MPI ranks")
     args = parser.parse_args()
     mpiexec = ["mpiexec", "--oversubscribe"] + (["--allow-run-as-root"] if os.getuid() == 0 else [])
     render = os.path.join(args.build, "bin", "hvr-render")
@@ -70,22 +75,22 @@ def main():
     factors = {}
     for ranks in (2, 4):
         rows = []
-        virtual_runs = []
-        for repeat in range(args.repeats):
-            virtual_json = os.path.join(work, "virtual-%d.json" % ranks)
-            subprocess.run([scale, "--ranks", str(ranks), "--timings", virtual_json] + scene,
-                           check=True, stdout=subprocess.DEVNULL)
-            virtual_runs.append({r["mode"]: r for r in json.load(open(virtual_json))["results"]})
         for mode in ("object", "image", "hybrid"):
-            mpi_runs = []
+            # Interleaved, virtual then MPI, so that the machine's other load falls on both.
+            virtual_runs, mpi_runs = [], []
             for repeat in range(args.repeats):
+                virtual_json = os.path.join(work, "virtual-%d.json" % ranks)
+                subprocess.run([scale, "--ranks", str(ranks), "--modes", mode,
+                                "--timings", virtual_json] + scene,
+                               check=True, stdout=subprocess.DEVNULL)
+                virtual_runs.append(json.load(open(virtual_json))["results"][0])
                 mpi_json = os.path.join(work, "mpi-%d-%s.json" % (ranks, mode))
                 subprocess.run(mpiexec + ["-n", str(ranks), render, "--threads", "1", "--quiet",
                                           "--mode", mode, "--output", os.path.join(work, "x.png"),
                                           "--timings", mpi_json] + scene, check=True)
                 mpi_runs.append(json.load(open(mpi_json)))
             mpi = least(mpi_runs, "per_rank_cpu_seconds")
-            v = least([runs[mode] for runs in virtual_runs], "per_rank_cpu_seconds")
+            v = least(virtual_runs, "per_rank_cpu_seconds")
             for name, values in v["per_rank_counts"].items():
                 if numbers(mpi["per_rank"][name]) != numbers(values):
                     counts_equal = False
@@ -119,7 +124,7 @@ def main():
     result["calibration_factors"] = factors
 
     print("\n2. The model, 1 to 8192 ranks")
-    for camera in args.cameras.split(","):
+    for camera in ([] if args.check_only else args.cameras.split(",")):
         out = os.path.join(work, "scale-%s.json" % camera)
         print("camera %s" % camera)
         sys.stdout.flush()

@@ -2,6 +2,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "PhaseTimer.h"
 
+#include <oneapi/tbb/global_control.h>
 #include <oneapi/tbb/task_arena.h>
 
 #include <algorithm>
@@ -54,10 +55,16 @@ double LoadImbalance(const std::vector<RankFigures>& all, RankFigures::Metric me
   return sum > 0 ? slowest / (sum / double(all.size())) : 1.0;
 }
 
+bool PhaseTimer::ComputesOnOneThread()
+{
+  using oneapi::tbb::global_control;
+  return global_control::active_value(global_control::max_allowed_parallelism) <= 1;
+}
+
 PhaseTimer::Stamp PhaseTimer::Now() const
 {
   timespec cpu;
-  clock_gettime(this->Concurrent > 1 ? CLOCK_THREAD_CPUTIME_ID : CLOCK_PROCESS_CPUTIME_ID, &cpu);
+  clock_gettime(this->ThreadClock ? CLOCK_THREAD_CPUTIME_ID : CLOCK_PROCESS_CPUTIME_ID, &cpu);
   return { std::chrono::steady_clock::now(), double(cpu.tv_sec) + 1e-9 * double(cpu.tv_nsec) };
 }
 

@@ -12,8 +12,12 @@
 // The ranks of one process (virtual ranks) run one after another, or several at once: with
 // concurrentRanks = C > 1, each rank's phase runs on one of C threads, in a one-thread TBB arena
 // of its own (so its kernels run on that thread alone), and its CPU time is that thread's own
-// CPU clock (CLOCK_THREAD_CPUTIME_ID); one rank after another, it is the process's CPU clock,
-// which counts the rank's TBB threads. The steps the ranks make together run on one thread too
+// CPU clock (CLOCK_THREAD_CPUTIME_ID). One rank after another, it is the process's CPU clock,
+// which counts the rank's TBB threads, but where the process computes on one thread (TBB's
+// allowed parallelism 1, as with --threads 1): then it is that thread's clock too, so that an MPI
+// rank of one thread and a virtual rank are timed alike, without the CPU time of the process's
+// other threads (MPI's progress threads, TBB workers still spinning after the input's
+// conversion). The steps the ranks make together run on one thread too
 // when C > 1. A phase that writes anything shared between ranks must then write it in a way
 // that does not depend on which rank comes first: the slot its phase is given (0 to Slots() - 1,
 // no two ranks at once on one slot) indexes accumulators of integers, whose sums are the same in
@@ -111,8 +115,13 @@ public:
     , Progress(progress)
     , Local(ranks.LocalCount())
     , Concurrent(std::max(1, std::min(concurrentRanks, ranks.LocalCount())))
+    , ThreadClock(this->Concurrent > 1 || ComputesOnOneThread())
   {
   }
+
+  /// Whether the process's kernels run on the calling thread alone: TBB's allowed parallelism
+  /// is 1.
+  static bool ComputesOnOneThread();
 
   /// How many slots the phases of ForEachRank see: the ranks that run at once.
   int Slots() const { return this->Concurrent; }
@@ -206,6 +215,7 @@ private:
   ProgressCallback Progress;
   std::vector<RankFigures> Local;
   int Concurrent;
+  bool ThreadClock; ///< the CPU clock is this thread's (the file's comment)
 };
 
 } // namespace hvr
