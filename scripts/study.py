@@ -75,7 +75,7 @@ def plan(quick):
         return {"datasets": datasets, "base": "Head-S", "size": "64x64", "scaling_size": "32x32",
                 "sizes": ["32x32", "64x64"], "samples": "100", "ranks": [1, 8, 64],
                 "base_ranks": 64, "real_ranks": [1, 2], "real_size": "64x64", "repeats": 1,
-                "scaling_repeats": 1}
+                "scaling_repeats": 1, "dataset_repeats": 1}
     head = ["--mri-stride", "6"]
     fire = ["--input", "FIRE", "--array", "t"]
     datasets = {"Head-1M": (head, "Enzo-1M"), "Head-8M": (head + ["--refine", "1"], "Enzo-10M"),
@@ -87,7 +87,7 @@ def plan(quick):
             "sizes": ["256x256", "512x512", "1024x1024"], "samples": "1000",
             "ranks": [1, 8, 64, 256, 1024, 3072, 8192], "base_ranks": 3072,
             "real_ranks": [1, 2, 4], "real_size": "512x512", "repeats": 1,
-            "scaling_repeats": 2}
+            "scaling_repeats": 2, "dataset_repeats": 2}
 
 
 class Runner:
@@ -212,7 +212,11 @@ def run(args):
     sections.end("equal tiles")
 
     print("data sets at %d ranks" % p["base_ranks"])
-    rows, _ = runner.scale_run(base_options, CAMERAS, [p["base_ranks"]], p["size"], p["samples"])
+    # Frames of a few ms at 3072 ranks: the data-set tables keep the fastest of several renders,
+    # so that one render's noise does not decide a ratio near 1.1.
+    dataset_repeats = p.get("dataset_repeats", p["repeats"])
+    rows, _ = runner.scale_run(base_options, CAMERAS, [p["base_ranks"]], p["size"], p["samples"],
+                               repeats=dataset_repeats)
     study["base"] = rows
     study["datasets_rows"] = {}
     for name, (options, role) in p["datasets"].items():
@@ -220,7 +224,8 @@ def run(args):
             study["datasets_rows"][name] = [r for r in rows if r["ranks"] == p["base_ranks"]]
             continue
         study["datasets_rows"][name], _ = runner.scale_run(
-            options, CAMERAS, [p["base_ranks"]], p["size"], p["samples"])
+            options, CAMERAS, [p["base_ranks"]], p["size"], p["samples"],
+            repeats=dataset_repeats)
         sections.end("data set " + name)
 
     print("image sizes, zoom-in")
@@ -231,7 +236,8 @@ def run(args):
                                          and r["camera"] == "zoom-in"]
             continue
         study["sizes_rows"][size], _ = runner.scale_run(
-            base_options, ["zoom-in"], [p["base_ranks"]], size, p["samples"])
+            base_options, ["zoom-in"], [p["base_ranks"]], size, p["samples"],
+            repeats=dataset_repeats)
     sections.end("image sizes")
 
     print("transfer functions, zoom-in")
@@ -331,10 +337,13 @@ def write_doc(study, path, images_dir, prefix, command):
     out.append("- **Ranks.** A modelled rank is one core: each virtual rank runs every phase on "
                "the real kernels with one thread, as many ranks at once as the machine has cores "
                "(`--concurrent-ranks`), and its compute is the thread CPU time of that phase: "
-               "in the rank series %s of each scene, in the other tables %s "
+               "in the rank series %s of each scene, in the camera, data-set and image-size "
+               "tables %s, in the transfer-function table %s (but for its middle row, the camera "
+               "table's zoom-in) "
                "(`--repeats`: other work on the machine only ever adds time). The paper's 256 "
                "nodes of 12 cores are %d ranks, %d a node (`--ranks-per-node`)." % (
-                   renders(p.get("scaling_repeats", p["repeats"])), renders(p["repeats"]), n,
+                   renders(p.get("scaling_repeats", p["repeats"])),
+                   renders(p.get("dataset_repeats", p["repeats"])), renders(p["repeats"]), n,
                    model["ranks_per_node"]))
     out.append("- **Network.** The exchange is priced from every message the virtual ranks "
                "sent (bytes, source, destination), the gather from each step of its binomial "
