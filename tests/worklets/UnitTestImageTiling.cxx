@@ -6,9 +6,7 @@
 #include "TestMeshes.h"
 #include "TestRender.h"
 
-#include "hvr/BuildPartialComposites.h"
 #include "hvr/ImageTiling.h"
-#include "hvr/SampleCells.h"
 #include "hvr/TileWork.h"
 #include "hvr/VirtualRanks.h"
 
@@ -372,93 +370,4 @@ TEST(TileWork, EarlyRayTerminationCutsEqualTilesWhereTheCellsFillTheView)
       }
       EXPECT_EQ(allEqual, termination && distance < 2);
     }
-}
-
-// The opaque front of the tiles' estimate (TileWork::AddFront, CutFront), on a cube of 32^3 cubes
-// of one scalar seen face on, 256 x 256 pixels (blocks of 8 x 8): every sample takes log2(0.86)
-// x its distance ratio off its ray's log2 transmittance, so a ray through the middle stops n
-// samples after it enters, the first n at which that sum falls below log2(1e-4) (about 122 at
-// 400 samples per ray, in the tenth layer of cells). The front is counted from the back of each
-// layer of cells (12.5 samples deep), so it lies behind that stop by less than one layer and one
-// depth bin. A large cell two layers behind the stop is then estimated to cost no samples, and
-// one in the front layer all of its samples.
-TEST(TileWork, TheOpaqueFrontOfACubeLiesWhereItsRaysStop)
-{
-  const TetMeshData data =
-    test::MakeCubeGrid(32, -1.0, 1.0, [](double, double, double) { return 1.0; });
-  const TetMesh mesh = data.View();
-  Camera camera;
-  camera.Position = { 0.013, 0.021, 5 };
-  camera.FocalPoint = { 0.013, 0.021, 0 };
-  camera.ViewUp = { 0, 1, 0 };
-  const double bounds[6] = { -1, 1, -1, 1, -1, 1 };
-  const int size = 256, spr = 400;
-  const SampleLattice lattice = SampleLattice::Make(camera, size, size, spr, bounds);
-  TransferFunction function;
-  function.Colors = { { 0.0, 1.0, 1.0, 1.0 }, { 1.0, 1.0, 1.0, 1.0 } };
-  function.Opacities = { { 0.0, 0.14 }, { 1.0, 0.14 } };
-  const TransferFunctionTable table(function, 0.f, 1.f, 0.01);
-  const device::Invoker invoker(device::DeviceAdapter::Serial);
-  // Image order: every visible cell is large.
-  const CellAssessment a = AssessAllCells(invoker, mesh, lattice, table, 1.0, false, true);
-  ASSERT_EQ(a.LargeCells, mesh.NumberOfTets);
-  VirtualRanks ranks(1);
-  TileWork work(size, size, 1);
-  const LeastOpacityOverRange least(table);
-  work.AddFront(lattice, mesh, table, least, a, invoker);
-  work.CutFront(ranks);
-
-  const double perSample =
-    std::log2(0.86) * worklet::DistanceRatio(lattice, table, size / 2, size / 2);
-  int n = 0;
-  for (double e = 0; !(e < std::log2(TerminationTransmittance)); e += perSample)
-    ++n;
-  const int stop = lattice.LastSampleBefore(4.0) + 1 + n;
-  const double h = 2.0 / 32; // a layer of cells
-  const int layer = int(std::ceil(h / lattice.Step));
-  const int bin = (spr + TileWork::FrontBins - 1) / TileWork::FrontBins;
-  ASSERT_EQ(layer, 13);
-  ASSERT_GT(n, 110);
-  ASSERT_LT(n, 140);
-  // The blocks whose rays all leave through the cube's back face (the middle half of the image).
-  const int g = TileWork::FrontGrid;
-  auto middle = [&](int block) { return block >= g / 4 + 2 && block < 3 * g / 4 - 2; };
-  for (int by = 0; by < g; ++by)
-    for (int bx = 0; bx < g; ++bx)
-    {
-      const int front = work.FrontDepths()[std::size_t(by) * g + bx];
-      if (!middle(bx) || !middle(by))
-        continue;
-      EXPECT_GE(front, stop) << bx << ", " << by;
-      EXPECT_LE(front, stop + layer + bin) << bx << ", " << by;
-    }
-  // Cells whose footprints lie in those blocks: the front layer whole, and every cell wholly
-  // behind the layer two behind the stop's none.
-  int front = 0, behind = 0;
-  for (std::size_t c = 0; c < mesh.NumberOfTets; ++c)
-  {
-    const CellFootprint& f = a.Footprints[c];
-    if (!(middle(f.X0 * g / size) && middle(f.X1 * g / size) && middle(f.Y0 * g / size) &&
-          middle(f.Y1 * g / size)))
-      continue;
-    double zmin = HUGE_VAL, zmax = -HUGE_VAL;
-    for (int i = 0; i < 4; ++i)
-    {
-      const double z = mesh.Point(mesh.Connectivity[4 * c + i]).Z;
-      zmin = std::min(zmin, z);
-      zmax = std::max(zmax, z);
-    }
-    if (zmin >= 1.0 - h)
-    {
-      ++front;
-      EXPECT_EQ(work.VisibleFraction(a, c), 1.0) << c;
-    }
-    if (zmax <= 1.0 - (stop - (lattice.LastSampleBefore(4.0) + 1)) * lattice.Step - 2 * h)
-    {
-      ++behind;
-      EXPECT_EQ(work.VisibleFraction(a, c), 0.0) << c;
-    }
-  }
-  EXPECT_GT(front, 10);
-  EXPECT_GT(behind, 10);
 }

@@ -3,7 +3,6 @@
 #include "CullOccluded.h"
 
 #include "BuildPartialComposites.h"
-#include "LeastOpacity.h"
 #include "SampleCells.h"
 
 #include <algorithm>
@@ -29,6 +28,55 @@ struct Occludee
   CellFootprint Footprint;
   std::int32_t Front;
   std::uint32_t Cell;
+};
+
+/// The least opaque log2(1 - opacity) a unit distance that a scalar in [low, high] looks up: the
+/// largest of the table entries the lookup interpolates between over that range, one entry more
+/// on each side against the rounding of the sampled scalars, and a millionth less opaque against
+/// the rounding of the lookup's interpolation. 0 when the range touches a transparent entry. The
+/// largest over a range of entries comes from a sparse table (the largest of each run of 2^j
+/// entries), two reads a cell.
+class LeastOpacity
+{
+public:
+  explicit LeastOpacity(const TransferFunctionTable& table)
+    : Table(table)
+  {
+    this->Levels.push_back(std::vector<float>(Size));
+    for (int i = 0; i < Size; ++i)
+      this->Levels[0][i] = table.Entry(i)[3];
+    for (int run = 2; run <= Size; run *= 2)
+    {
+      const std::vector<float>& below = this->Levels.back();
+      std::vector<float> level(Size - run + 1);
+      for (int i = 0; i + run <= Size; ++i)
+        level[i] = std::max(below[i], below[i + run / 2]);
+      this->Levels.push_back(std::move(level));
+    }
+  }
+
+  double operator()(float low, float high) const
+  {
+    const int from = std::max(this->Entry(low) - 1, 0);
+    const int to = std::min(this->Entry(high) + 2, Size - 1);
+    int j = 0;
+    while ((2 << j) <= to - from + 1)
+      ++j;
+    const float least =
+      std::max(this->Levels[j][from], this->Levels[j][to + 1 - (1 << j)]);
+    return double(least) * (1.0 - 1e-6);
+  }
+
+private:
+  static constexpr int Size = TransferFunctionTable::TableSize;
+  const TransferFunctionTable& Table;
+  std::vector<std::vector<float>> Levels;
+
+  int Entry(float value) const
+  {
+    const double t = this->Table.ExactPosition(value);
+    return t > 0.0 ? (t < double(Size - 1) ? int(t) : Size - 1) : 0;
+  }
 };
 
 /// One band's pixels: for each, the first depth index from which it is opaque (SamplesPerRay
@@ -103,7 +151,7 @@ struct Band
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
   __attribute__((target_clones("avx2", "default"), flatten))
 #endif
-  void Add(const TetMesh& mesh, const SampleLattice& l, const LeastOpacityOverRange& leastOpacity,
+  void Add(const TetMesh& mesh, const SampleLattice& l, const LeastOpacity& leastOpacity,
     const Occludee& o)
   {
     using Sampler = worklet::SampleCells;
@@ -249,7 +297,7 @@ std::uint64_t CullOccludedCells(const device::Invoker& invoker, const TetMesh& m
   }, 1);
 
   // Each band front to back; a cell is kept when it reaches a running pixel in any band.
-  const LeastOpacityOverRange leastOpacity(table);
+  const LeastOpacity leastOpacity(table);
   std::unique_ptr<std::atomic<std::uint8_t>[]> kept(new std::atomic<std::uint8_t>[n]);
   for (std::size_t i = 0; i < n; ++i)
     kept[i].store(0, std::memory_order_relaxed);

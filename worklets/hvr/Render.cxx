@@ -20,7 +20,6 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <memory>
 #include <string>
 #include <utility>
 
@@ -353,27 +352,13 @@ Image Render(Ranks& ranks, const device::Invoker& invoker, const std::vector<Tet
   // them, so that the object-order pass need not sort them (at most SmallKeys front indices).
   const bool listFrontToBack = effects.EarlyRayTermination && !exact &&
     std::size_t(lattice.SamplesPerRay) + 1 <= device::Invoker::SmallKeys;
-  // Under early ray termination the tiles' estimate counts a large cell's samples in front of
-  // the opaque front of every rank's large cells only (TileWork.h).
-  const bool front = byWork && effects.EarlyRayTermination && !exact;
-  const std::unique_ptr<LeastOpacityOverRange> least(
-    front ? new LeastOpacityOverRange(table) : nullptr);
   timer.ForEachRank(F::AssessSeconds, 0.05, [&](int i, int slot) {
     ListCells(invoker, threshold, choose, image,
       listFrontToBack && !work[i].Assessment.NearestDepths.empty() ? &lattice : nullptr, work[i],
       local[i]);
-    if (front)
-      tileWork.AddFront(lattice, meshes[i], table, *least, work[i].Assessment, invoker, slot);
-    else if (byWork)
+    if (byWork)
       tileWork.AddRows(ranks.Rank(i), work[i].Assessment, invoker, slot);
   });
-  if (front)
-  {
-    timer.Together(F::AssessSeconds, 0.05, [&] { tileWork.CutFront(ranks); }, false);
-    timer.ForEachRank(F::AssessSeconds, 0.05, [&](int i, int slot) {
-      tileWork.AddRows(ranks.Rank(i), work[i].Assessment, invoker, slot);
-    });
-  }
   ImageTiling tiling = equal;
   if (byWork)
   {

@@ -2,9 +2,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "TileWork.h"
 
-#include "BuildPartialComposites.h"
-#include "SampleCells.h"
-
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -17,46 +14,6 @@ namespace
 std::int64_t Units(double seconds)
 {
   return std::llround(seconds / TileWork::QuantumSeconds);
-}
-
-/// The first pixel of block b of a grid of the given blocks over side pixels: pixel p is in
-/// block p * blocks / side.
-int BlockStart(int b, int blocks, int side)
-{
-  return int((std::int64_t(b) * side + blocks - 1) / blocks);
-}
-
-/// The least log2 transmittance of cell c summed over the rays of its footprint: the lattice
-/// samples inside it, about the volume of the tetrahedron of its projected vertices in lattice
-/// units (pixels x pixels x depth steps), times the least opacity of a sample in its scalar range
-/// and the distance ratio of the footprint's centre (BuildPartialComposites.h). 0 for a cell
-/// that reaches in front of the lattice's first plane. An estimate, not a bound: TileWork.h.
-double OpticalDepth(const SampleLattice& l, const TetMesh& mesh,
-  const TransferFunctionTable& table, const LeastOpacityOverRange& least, std::size_t c,
-  const CellFootprint& f)
-{
-  const std::int64_t* ids = mesh.Connectivity + 4 * c;
-  double p[4][3];
-  for (int i = 0; i < 4; ++i)
-  {
-    l.Project(mesh.Point(ids[i]), p[i][0], p[i][1], p[i][2]);
-    if (!(p[i][2] >= l.Near))
-      return 0.0;
-  }
-  double e[3][3];
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      e[i][j] = p[i + 1][j] - p[0][j];
-  const double det = e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) -
-    e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0]) +
-    e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0]);
-  float s[4];
-  mesh.TetScalars(c, s);
-  const double opacity = least(std::min(std::min(s[0], s[1]), std::min(s[2], s[3])),
-    std::max(std::max(s[0], s[1]), std::max(s[2], s[3])));
-  const double depth = std::fabs(det) / 6.0 * l.InverseStep *
-    worklet::DistanceRatio(l, table, (f.X0 + f.X1) / 2, (f.Y0 + f.Y1) / 2) * opacity;
-  return std::isfinite(depth) ? depth : 0.0;
 }
 
 /// Sums integer-valued numbers over the processes: exact, so the same in any order.
@@ -91,117 +48,6 @@ TileWork::TileWork(int width, int height, int ranks, const ThresholdCosts& costs
   this->RowZero.Coverage = this->Coverage;
   this->RowSlots.assign(std::size_t(std::max(1, slots)), this->RowZero);
   this->ColumnSlots.resize(this->RowSlots.size());
-  this->FrontSlots.resize(this->RowSlots.size());
-  for (int b = 0; b <= CoverageGrid; ++b)
-  {
-    this->BlockX.push_back(BlockStart(b, CoverageGrid, width));
-    this->BlockY.push_back(BlockStart(b, CoverageGrid, height));
-  }
-}
-
-template <typename Each>
-void TileWork::ForEachBlock(const CellFootprint& f, Each&& each) const
-{
-  const int g = CoverageGrid;
-  for (int by = f.Y0 * g / this->Height; by <= f.Y1 * g / this->Height; ++by)
-  {
-    const int rows = std::min(f.Y1 + 1, this->BlockY[by + 1]) - std::max(f.Y0, this->BlockY[by]);
-    for (int bx = f.X0 * g / this->Width; bx <= f.X1 * g / this->Width; ++bx)
-    {
-      const int columns =
-        std::min(f.X1 + 1, this->BlockX[bx + 1]) - std::max(f.X0, this->BlockX[bx]);
-      each(std::size_t(by) * std::size_t(g) + std::size_t(bx), double(columns) * double(rows));
-    }
-  }
-}
-
-void TileWork::DepthRange(const CellAssessment& a, std::size_t c, int& first, int& last) const
-{
-  const CellFootprint& f = a.Footprints[c];
-  const double pixels = double(f.X1 - f.X0 + 1) * double(f.Y1 - f.Y0 + 1);
-  first = this->Lattice.LastSampleBefore(a.NearestDepths[c]) + 1;
-  last = first + std::max(0, int(std::lround(double(a.Estimates[c]) / pixels)) - 1);
-}
-
-void TileWork::AddFront(const SampleLattice& lattice, const TetMesh& mesh,
-  const TransferFunctionTable& table, const LeastOpacityOverRange& least, const CellAssessment& a,
-  const device::Invoker& invoker, int slot)
-{
-  this->Lattice = lattice;
-  const std::size_t entries = std::size_t(FrontGrid) * FrontGrid * FrontBins;
-  std::vector<std::int64_t>& into = this->FrontSlots[std::size_t(slot)];
-  if (into.empty())
-    into.assign(entries, 0);
-  if (a.NearestDepths.empty())
-    return;
-  const std::vector<std::int64_t> zero(a.Classes.size() > BlockCells ? entries : 0, 0);
-  const int spr = lattice.SamplesPerRay;
-  invoker.BlockReduce(a.Classes.size(), BlockCells, into, zero,
-    [&](std::size_t begin, std::size_t end, std::vector<std::int64_t>& sums) {
-      for (std::size_t c = begin; c < end; ++c)
-      {
-        if (a.Classes[c] != CellClass::Large)
-          continue;
-        const double depth = OpticalDepth(lattice, mesh, table, least, c, a.Footprints[c]);
-        if (!(depth < 0.0))
-          continue;
-        const CellFootprint& f = a.Footprints[c];
-        int first, last;
-        this->DepthRange(a, c, first, last);
-        const std::size_t bin = std::size_t(std::min(std::max(last, 0), spr - 1)) * FrontBins /
-          std::size_t(spr);
-        // Each pixel of the footprint gets an even share of the cell's optical depth.
-        const double perPixel = depth / (double(f.X1 - f.X0 + 1) * double(f.Y1 - f.Y0 + 1));
-        this->ForEachBlock(f, [&](std::size_t block, double inside) {
-          sums[block * FrontBins + bin] += std::llround(perPixel * inside / QuantumExponent);
-        });
-      }
-    },
-    AddUnits);
-}
-
-void TileWork::CutFront(Ranks& ranks)
-{
-  std::vector<std::int64_t> units(std::size_t(FrontGrid) * FrontGrid * FrontBins, 0);
-  for (std::vector<std::int64_t>& sums : this->FrontSlots)
-  {
-    if (!sums.empty())
-      AddUnits(units, sums);
-    std::vector<std::int64_t>().swap(sums);
-  }
-  SumUnits(ranks, units);
-  const int spr = this->Lattice.SamplesPerRay;
-  const double limit = std::log2(TerminationTransmittance);
-  this->Front.assign(std::size_t(FrontGrid) * FrontGrid, spr);
-  for (int by = 0; by < FrontGrid; ++by)
-    for (int bx = 0; bx < FrontGrid; ++bx)
-    {
-      const std::size_t block = std::size_t(by) * FrontGrid + std::size_t(bx);
-      const double pixels = double(this->BlockX[bx + 1] - this->BlockX[bx]) *
-        double(this->BlockY[by + 1] - this->BlockY[by]);
-      std::int64_t sum = 0;
-      for (int b = 0; b < FrontBins && pixels > 0; ++b)
-      {
-        sum += units[block * FrontBins + std::size_t(b)];
-        if (double(sum) * QuantumExponent < limit * pixels)
-        {
-          this->Front[block] = std::min(spr, BlockStart(b + 1, FrontBins, spr));
-          break;
-        }
-      }
-    }
-}
-
-double TileWork::VisibleFraction(const CellAssessment& a, std::size_t c) const
-{
-  if (this->Front.empty() || a.NearestDepths.empty())
-    return 1.0;
-  int front = 0;
-  this->ForEachBlock(a.Footprints[c],
-    [&](std::size_t block, double) { front = std::max(front, this->Front[block]); });
-  int first, last;
-  this->DepthRange(a, c, first, last);
-  return std::min(1.0, std::max(0.0, double(front - first) / double(last - first + 1)));
 }
 
 double TileWork::PixelCost() const
@@ -232,13 +78,9 @@ void TileWork::CellWork(
   }
   else
   {
-    // Behind the opaque front a large cell costs its owner no samples and no partial
-    // composites: only its unpacking.
     const double bytes = k.RecordBytes(this->Size);
-    const double visible = this->VisibleFraction(a, c);
     own = k.PerCellRecord + bytes;
-    perPixel = (visible > 0 ? k.PerCompositedPartial : 0.0) +
-      (k.PerEstimatedSample * estimate * visible + k.PerReceivedCell + bytes) / pixels;
+    perPixel += (k.PerEstimatedSample * estimate + k.PerReceivedCell + bytes) / pixels;
   }
 }
 
@@ -267,7 +109,9 @@ void TileWork::AddRows(
       this->ForEachVisibleCell(
         a, begin, end, [&](const CellFootprint& f, double perPixel, double cellOwn) {
           sums.Own += Units(cellOwn);
-          this->ForEachBlock(f, [&](std::size_t block, double) { ++sums.Coverage[block]; });
+          for (int by = f.Y0 * g / this->Height; by <= f.Y1 * g / this->Height; ++by)
+            for (int bx = f.X0 * g / this->Width; bx <= f.X1 * g / this->Width; ++bx)
+              ++sums.Coverage[std::size_t(by) * g + std::size_t(bx)];
           const std::int64_t row = Units(perPixel * double(f.X1 - f.X0 + 1));
           sums.RowSteps[f.Y0] += row;
           sums.RowSteps[f.Y1 + 1] -= row;

@@ -19,26 +19,11 @@
 // (ImageTiling::CutByWork). The tiles go to the ranks in the order of ImageTiling::SpreadRanks,
 // so that the gather's tree carries its share of the pixels in each branch.
 //
-// Under early ray termination a tile owner stops its rays at the opaque front of the large cells
-// it receives, from every rank: a large cell's samples behind that front cost it nothing but the
-// cell's unpacking. The estimate knows the front (step 0, AddFront and CutFront): every large
-// cell's optical depth (its samples, about the volume of the tetrahedron of its projected
-// vertices in pixels x pixels x depth steps, each at the least opacity of its scalar range,
-// LeastOpacity.h, and the distance ratio of its footprint's centre) is spread over the blocks of a FrontGrid x FrontGrid grid over
-// the image that its footprint overlaps, in the depth bin of its farthest sample (of FrontBins
-// over the lattice's depth), and summed over the ranks. A block's front is the end of the bin
-// where the mean transmittance of its pixels, front to back, falls below the termination's
-// (TerminationTransmittance, SampleCells.h). A large cell's estimated samples then count only
-// the part of its depth range in front of the farthest front of the blocks it overlaps. The
-// opacity is spread over whole blocks and counted from each cell's back, so the front is if
-// anything estimated too far: the estimate errs towards more work. The small cells' samples
-// stay whole: their own rank samples them in object order, behind the front of its own cells
-// only (CullOccluded.h culls those).
-//
-// Where the visible cells fill the view (CoveredFraction at least FillsTheView) the caller still
-// cuts equal tiles under early ray termination: there every ray stops at about the same depth,
-// and a cell around an eye inside the data reaches in front of the lattice's first plane, so its
-// opacity is not counted (docs/design.md, "Image tiles", has the figures).
+// Under early ray termination the estimate counts the samples behind the opaque front too. Where
+// the visible cells fill the view, every ray stops at about the same depth and the estimate's
+// differences between pixels are mostly occluded samples: there equal tiles win, and
+// FillsTheView says so (the caller cuts equal tiles). Where the picture covers the image
+// unevenly, tiles by work still win by far (docs/design.md, "Image tiles").
 //
 // Every rank must get the same tiling. The work is summed over the ranks in fixed-point units
 // (QuantumSeconds), as whole numbers a double holds exactly, so the sums are the same in any
@@ -48,7 +33,6 @@
 
 #include "AssessCells.h"
 #include "ImageTiling.h"
-#include "LeastOpacity.h"
 #include "Ranks.h"
 #include "ThresholdModel.h"
 #include "device/Device.h"
@@ -71,16 +55,6 @@ public:
   /// slots: how many ranks add their cells at once (PhaseTimer::Slots).
   TileWork(int width, int height, int ranks, const ThresholdCosts& costs = {}, int slots = 1);
 
-  /// Step 0, under early ray termination, for every local rank: the opacity of its large cells
-  /// (of its mesh, assessed with NearestDepths), into the grid of the opaque front; slot: the
-  /// rank's slot, which no other rank uses at the same time.
-  void AddFront(const SampleLattice& lattice, const TetMesh& mesh,
-    const TransferFunctionTable& table, const LeastOpacityOverRange& least,
-    const CellAssessment& assessment, const device::Invoker& invoker = device::Invoker(),
-    int slot = 0);
-  /// Step 0, all ranks together: sums the grid and finds each block's front; after it, steps 1
-  /// and 3 count a large cell's samples in front of it only.
-  void CutFront(Ranks& ranks);
   /// Step 1, for every local rank: its cells, classified at the frame's threshold; slot: the
   /// rank's slot, which no other rank uses at the same time.
   void AddRows(int rank, const CellAssessment& assessment,
@@ -105,17 +79,6 @@ public:
   /// Whether the visible cells fill the view: CoveredFraction at least this.
   static constexpr double FillsTheView = 0.95;
 
-  /// The opaque front's grid: the coverage grid's blocks over the image, FrontBins depth bins.
-  static constexpr int FrontGrid = CoverageGrid, FrontBins = 64;
-  /// The fixed-point unit of the front's sums, in log2 of a transmittance.
-  static constexpr double QuantumExponent = 1e-6;
-  /// After CutFront: each block's front, the first depth index at which its pixels are taken
-  /// as opaque (SamplesPerRay where they are not), row by row; empty without step 0.
-  const std::vector<int>& FrontDepths() const { return this->Front; }
-  /// The fraction of the large cell c's estimated samples in front of the opaque front (1
-  /// without step 0).
-  double VisibleFraction(const CellAssessment& a, std::size_t c) const;
-
   /// The targets of step 2 for the given own work of every rank and the pixels' work in all:
   /// max(0, level - own[r]), the level where they add up to pixelWork.
   static std::vector<double> LevelTargets(const std::vector<double>& own, double pixelWork);
@@ -130,14 +93,6 @@ private:
   template <typename Each>
   void ForEachVisibleCell(
     const CellAssessment& a, std::size_t begin, std::size_t end, Each&& each) const;
-
-  /// The blocks of the coverage grid that a footprint overlaps: calls each(block, pixels of the
-  /// footprint in it).
-  template <typename Each>
-  void ForEachBlock(const CellFootprint& f, Each&& each) const;
-  /// The depth indices of cell c's estimated samples, [first, last] (from its nearest depth
-  /// and its estimate's depths).
-  void DepthRange(const CellAssessment& a, std::size_t c, int& first, int& last) const;
 
   /// What step 1 adds up: a rank's own work, the rows' steps and the coverage grid.
   struct RowSums
@@ -155,10 +110,6 @@ private:
   RowSums RowZero;                       ///< all 0, for a block of step 1
   std::vector<RowSums> RowSlots;         ///< step 1's sums of each slot
   std::vector<std::vector<std::int64_t>> ColumnSlots; ///< step 3's column steps of each slot
-  std::vector<int> BlockX, BlockY;       ///< CoverageGrid + 1: the first pixel of each block
-  SampleLattice Lattice;                 ///< the frame's, from step 0
-  std::vector<std::vector<std::int64_t>> FrontSlots; ///< step 0's sums of each slot
-  std::vector<int> Front;                ///< FrontDepths
   double Covered = 0;
   std::vector<double> Own, Targets, RowWork;
   std::vector<int> BandTiles, RowEdges, TileRanks;
