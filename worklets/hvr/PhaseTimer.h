@@ -16,8 +16,7 @@
 // which counts the rank's TBB threads, but where the process computes on one thread (TBB's
 // allowed parallelism 1, as with --threads 1): then it is that thread's clock too, so that an MPI
 // rank of one thread and a virtual rank are timed alike, without the CPU time of the process's
-// other threads (MPI's progress threads, TBB workers still spinning after the input's
-// conversion). The steps the ranks make together run on one thread too
+// other threads (MPI's, and TBB's workers, which do none of the rank's work). The steps the ranks make together run on one thread too
 // when C > 1. A phase that writes anything shared between ranks must then write it in a way
 // that does not depend on which rank comes first: the slot its phase is given (0 to Slots() - 1,
 // no two ranks at once on one slot) indexes accumulators of integers, whose sums are the same in
