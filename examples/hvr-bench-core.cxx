@@ -290,6 +290,7 @@ int main(int argc, char* argv[])
   // changes quickly (no memory case, no small cells: their figures are then 0).
   bool samplingOnly = false;
   // --regime large|middle (implies --sampling-only): that regime alone, for a quicker look.
+  // --regime small: the small cells alone, with the time of each phase of their render.
   std::string only;
   for (int i = 1; i < argc; ++i)
   {
@@ -300,10 +301,10 @@ int main(int argc, char* argv[])
     else if (std::string(argv[i]) == "--regime" && i + 1 < argc)
     {
       only = argv[++i];
-      samplingOnly = true;
-      if (only != "large" && only != "middle")
+      samplingOnly = only != "small";
+      if (only != "large" && only != "middle" && only != "small")
       {
-        std::fprintf(stderr, "hvr-bench-core: unknown regime '%s': use large or middle\n",
+        std::fprintf(stderr, "hvr-bench-core: unknown regime '%s': use large, middle or small\n",
           only.c_str());
         return 1;
       }
@@ -311,13 +312,14 @@ int main(int argc, char* argv[])
   }
 
   // Peak memory first, while the process holds nothing else: 1024^2 x 1000 of the MRI head.
-  const TetMeshData head = MriTetrahedra(5);
+  const bool smallOnly = only == "small";
+  const TetMeshData head = smallOnly ? TetMeshData() : MriTetrahedra(5);
   const double meshMB = double(head.Points.size() * 8 + head.Connectivity.size() * 8 +
                           head.Scalars.size() * 4) / 1e6;
   const double beforeMB = ResidentBytes() / 1e6;
-  const Run big = samplingOnly ? Run() : Render(head, CameraPreset::MidZoom, 1024, 1000, 0.0, 0);
+  const Run big = samplingOnly || smallOnly ? Run() : Render(head, CameraPreset::MidZoom, 1024, 1000, 0.0, 0);
   const double peakMB = PeakResidentBytes() / 1e6;
-  if (!samplingOnly)
+  if (!samplingOnly && !smallOnly)
     std::printf("peak memory, 1024x1024 x 1000 samples, %zu tetrahedra: peak RSS %.0f MB, "
               "before render %.0f MB (mesh arrays %.0f MB), render adds %.0f MB, %.2f s\n",
     head.Connectivity.size() / 4, peakMB, beforeMB, meshMB, peakMB - beforeMB, big.Seconds);
@@ -325,7 +327,7 @@ int main(int argc, char* argv[])
   // Sampling rate of an image-order render (every visible cell large) at 512^2 x 1000, at 1
   // and 2 threads: the large-cell regime with a coarse head (stride 25, thousands of samples a
   // cell) and the middle regime with the default head (stride 5, tens of samples a cell).
-  const TetMeshData coarse = only == "middle" ? TetMeshData() : MriTetrahedra(25);
+  const TetMeshData coarse = only == "middle" || smallOnly ? TetMeshData() : MriTetrahedra(25);
   struct Regime
   {
     const char* Name;
@@ -364,7 +366,7 @@ int main(int argc, char* argv[])
   };
   for (Regime& regime : regimes)
   {
-    if (skipped(regime))
+    if (skipped(regime) || smallOnly)
       continue;
     regime.Steps = MeasureBreakdown(
       *regime.Mesh, CameraPreset::MidZoom, 512, 1000, regime.CompositingSeconds);
@@ -373,11 +375,14 @@ int main(int argc, char* argv[])
     if (stepsSeconds(again) < stepsSeconds(regime.Steps))
       regime.Steps = again;
   }
-  float headRange[2];
-  head.View().ScalarRange(headRange);
-  const double fusedNs = FusedSampleLimit(
+  float headRange[2] = { 0, 1 };
+  if (!smallOnly)
+    head.View().ScalarRange(headRange);
+  const double fusedNs = smallOnly ? 0.0 : FusedSampleLimit(
     MakeScene(head.View(), CameraPreset::MidZoom, 512, 1000).Table, headRange[0], headRange[1]);
-  const double trafficNs = BufferTrafficLimit(1000);
+  const double trafficNs = smallOnly ? 0.0 : BufferTrafficLimit(1000);
+  if (!smallOnly)
+  {
   std::printf("\nns per sample, 1 thread: the renderer's worklets one step at a time over the "
               "same tiles, each step less the step it extends\n");
   std::printf("%-36s %8s %8s\n", "step", "large", "middle");
@@ -403,6 +408,7 @@ int main(int argc, char* argv[])
               "no buffer, no search) %.2f ns = %.0f M samples/s; the tile buffer's traffic "
               "(write, read, clear) %.2f ns = %.0f M samples/s\n\n",
     fusedNs, 1e3 / fusedNs, trafficNs, 1e3 / trafficNs);
+  }
 
   // Small cells: the head at stride 3 (7.7 M tetrahedra; stride 2 gives 26 M, too many for a
   // benchmark run here) at 256^2 x 100, every cell small (object order).
@@ -419,6 +425,17 @@ int main(int argc, char* argv[])
     std::printf("small cells, %d thread(s): %.0f ns per tetrahedron (whole render / all "
                 "tetrahedra), %.2f samples per visible cell, %zu tetrahedra\n",
       threads, smallNs[threads - 1], smallSamplesPerCell, fine.Connectivity.size() / 4);
+    const double perTet = 1e9 / double(fine.Connectivity.size() / 4);
+    std::printf("  ns per tetrahedron by phase: assessment %.1f, sampling %.1f, partial "
+                "composites %.1f, compositing %.1f, the rest %.1f\n",
+      r.Figure(RankFigures::AssessSeconds) * perTet,
+      r.Figure(RankFigures::ObjectOrderSamplingSeconds) * perTet,
+      r.Figure(RankFigures::PartialCompositeSeconds) * perTet,
+      r.Figure(RankFigures::CompositingSeconds) * perTet,
+      (r.Seconds - r.Figure(RankFigures::AssessSeconds) -
+        r.Figure(RankFigures::ObjectOrderSamplingSeconds) -
+        r.Figure(RankFigures::PartialCompositeSeconds) -
+        r.Figure(RankFigures::CompositingSeconds)) * perTet);
   }
   const double speedupLarge = regimes[0].Rate[1] / regimes[0].Rate[0];
   const double speedupMiddle = regimes[1].Rate[1] / regimes[1].Rate[0];
