@@ -160,10 +160,9 @@ struct SampleCells
     const Double4 one = { 1.0, 1.0, 1.0, 1.0 };
     const Double4 tolerance = 1e-9 * (one + absA);
     const Double4 huge = { HUGE_VAL, HUGE_VAL, HUGE_VAL, HUGE_VAL };
-    // What the bounds of every pixel share: 1 + |a_i|, -(a_i + tolerance_i) (the numerator of
-    // the loose bound) and which faces a parallel ray would lie outside of.
+    // What the bounds of every pixel share: 1 + |a_i| and which faces a parallel ray would lie
+    // outside of.
     const Double4 onePlusAbsA = one + absA;
-    const Double4 entering = -(av + tolerance);
     const auto outsideIfParallel = av < -tolerance;
     const double near = l.Near, step = l.Step;
     // The value at the eye, the same for every pixel's ray.
@@ -192,17 +191,26 @@ struct SampleCells
       for (int x = rx0; x <= rx1; ++x)
       {
         const double sx = ((x + 0.5) * l.TwoOverWidth - 1.0) * l.TanHalfWidth;
-        // [enter, leave]: where every l_i >= -tolerance, the candidates. [inner0, inner1]: where
-        // every l_i exceeds the largest tolerance Owns could use on this ray, so a sample
-        // strictly inside needs no test (Owns would say yes without its exact path).
-        // l_i(s) >= t bounds s from below where b_i > 0, from above where b_i < 0; where b_i = 0
-        // the ray is parallel to the face, and outside it when a_i < -tolerance.
+        // [enter, leave]: where every l_i >= -1.01 strict_i, the candidates: no depth outside it
+        // is owned (below). [inner0, inner1]: where every l_i exceeds strict_i, the largest
+        // tolerance Owns could use on this ray, so a sample strictly inside needs no test (Owns
+        // would say yes without its exact path). l_i(s) >= t bounds s from below where b_i > 0,
+        // from above where b_i < 0; where b_i = 0 the ray is parallel to the face, and outside
+        // it when a_i < -tolerance.
+        //
+        // Why no owned depth lies outside [enter, leave]: Owns accepts s only where every
+        // computed a_i + s b_i >= -tol_i(s), tol_i(s) = 1e-9 (1 + |a_i| + |s b_i|), so the exact
+        // a_i + s b_i >= -(1 + 1e-6) tol_i(s) (the roundings are below 1e-15 (|a_i| + |s b_i|)),
+        // and tol_i(s) <= strict_i up to its rounding, since every lattice depth has |s| <=
+        // farthest. The 1 % more of strict_i is far above these and the roundings of the bound
+        // (a few ulp of (|a_i| + 1.01 strict_i) / |b_i|), so the computed bound lies on the loose
+        // side of the exact one: a depth outside [enter, leave] is never owned.
         const Double4 bv = rowB + sx * gRight;
         const Double4 absFarB = { std::fabs(farthest * bv[0]), std::fabs(farthest * bv[1]),
           std::fabs(farthest * bv[2]), std::fabs(farthest * bv[3]) };
         const Double4 strict = 1e-9 * (onePlusAbsA + absFarB);
         const Double4 r = one / bv;
-        const Double4 from = entering * r, innerFrom = (strict - av) * r;
+        const Double4 from = (-1.01 * strict - av) * r, innerFrom = (strict - av) * r;
         const auto rising = bv > 0.0, falling = bv < 0.0;
         double enter = Max4(rising ? from : -huge), leave = Min4(falling ? from : huge);
         double inner0 = Max4(rising ? innerFrom : -huge);
@@ -222,11 +230,19 @@ struct SampleCells
           continue;
         int k0, k1;
         l.DepthIndexRange(enter, leave, k0, k1);
-        if (k0 > k1 + 1)
-          continue;
-        // One more candidate at each end against rounding in the index arithmetic; Owns decides.
+        // One more candidate at each end against rounding in the index arithmetic, then each
+        // end settled against [enter, leave] with the very depths Owns would be given: a depth
+        // outside is not owned, and most pixels of a small cell lie between two lattice depths
+        // and keep no candidate at all, with no Owns. (The index arithmetic is off by at most
+        // one, so two steps at each end settle it; a candidate left over is Owns' to decide.)
         k0 = std::max(k0 - 1, 0);
         k1 = std::min(k1 + 1, l.LastSample(std::size_t(y) * std::size_t(l.Width) + x));
+        k0 += l.Depth(k0) < enter;
+        k0 += l.Depth(k0) < enter;
+        k1 -= l.Depth(k1) > leave;
+        k1 -= l.Depth(k1) > leave;
+        if (k0 > k1)
+          continue;
         const double fb = b[0] * f[0] + b[1] * f[1] + b[2] * f[2] + b[3] * f[3];
         const int local = (y - this->Tile.Y0) * tileWidth + (x - this->Tile.X0);
         // Early ray termination: nothing from the pixel's stop on.
