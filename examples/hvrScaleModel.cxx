@@ -13,11 +13,11 @@ namespace hvr
 NetworkModel NetworkModel::Edison()
 {
   NetworkModel m;
-  m.Latency = 1.3e-6;
-  m.LinkBandwidth = 10.0e9;
-  m.InjectionBandwidth = 10.0e9;
-  m.SharedMemoryBandwidth = 5.0e9;
-  m.RanksPerNode = EdisonRanksPerNode;
+  m.Latency = Edison::Latency;
+  m.LinkBandwidth = Edison::LinkBandwidth;
+  m.InjectionBandwidth = Edison::InjectionBandwidth;
+  m.SharedMemoryBandwidth = Edison::SharedMemoryBandwidth;
+  m.RanksPerNode = Edison::RanksPerNode;
   m.Source = "Cray XC30 Edison, Aries network: about 1.3 us MPI latency and 10 GB/s injection "
              "bandwidth a node (B. Alverson, E. Froese, L. Kaplan, D. Roweth, \"Cray XC Series "
              "Network\", Cray Inc. white paper WP-Aries01-1112, 2012); 12 cores a node (the "

@@ -29,6 +29,7 @@
 // and communication, memory-bandwidth contention between the ranks of one node, and the
 // machine's cores being slower or faster than this one's.
 
+#include "hvr/Edison.h"
 #include "hvr/PhaseTimer.h"
 #include "hvr/VirtualRanks.h"
 
@@ -40,11 +41,13 @@ namespace hvr
 
 struct NetworkModel
 {
-  double Latency = 1.3e-6;              ///< seconds a message
-  double LinkBandwidth = 10.0e9;        ///< bytes a second, one rank's messages between nodes
-  double InjectionBandwidth = 10.0e9;   ///< bytes a second through one node's interface
-  double SharedMemoryBandwidth = 5.0e9; ///< bytes a second between ranks of one node
-  int RanksPerNode = 12;
+  /// seconds a message; bytes a second of one rank's messages between nodes, through one node's
+  /// interface, and between ranks of one node (the defaults: Edison.h)
+  double Latency = Edison::Latency;
+  double LinkBandwidth = Edison::LinkBandwidth;
+  double InjectionBandwidth = Edison::InjectionBandwidth;
+  double SharedMemoryBandwidth = Edison::SharedMemoryBandwidth;
+  int RanksPerNode = Edison::RanksPerNode;
   /// Multiplies each rank's measured compute: ranks of one node that run at once share its
   /// memory system, where a virtual rank ran alone (calibrated against real MPI ranks).
   double ComputeFactor = 1.0;

@@ -250,7 +250,7 @@ int vtkHybridVolumeRenderer::RequestData(
       ranks = std::make_unique<hvr::DirectSend>(controller, this->RanksPerNode);
     else
       ranks = std::make_unique<hvr::VirtualRanks>(std::max(1, this->VirtualRanks),
-        this->RanksPerNode > 0 ? this->RanksPerNode : hvr::EdisonRanksPerNode);
+        this->RanksPerNode > 0 ? this->RanksPerNode : hvr::Edison::RanksPerNode);
     ranks->SetRouting(this->Exchange == EXCHANGE_DIRECT ? hvr::ExchangeRouting::Direct
         : this->Exchange == EXCHANGE_PER_NODE           ? hvr::ExchangeRouting::PerNode
                                                         : hvr::ExchangeRouting::Auto);

@@ -21,6 +21,7 @@
 // segments' items in that order. The final rank orders what it receives by source rank, so its
 // inbox holds every source's items in source-rank order, exactly as a direct send leaves them.
 
+#include "Edison.h"
 #include "Ranks.h"
 
 #include <algorithm>
@@ -52,17 +53,12 @@ int Log2Steps(int n);
 /// moves, at bandwidth.
 double CountsAllToAllSeconds(int n, double latency, double bandwidth);
 
-/// The cores, one rank each, of a node of the paper's machine, the Cray XC30 Edison (its section
-/// 5.3): the nodes of virtual ranks unless told otherwise.
-constexpr int EdisonRanksPerNode = 12;
-
-/// What the choice between direct and per-node prices: the network model's figures for the
-/// paper's machine (examples/hvrScaleModel.h, NetworkModel::Edison).
+/// What the choice between direct and per-node prices: the paper's machine's figures (Edison.h).
 struct RoutingCosts
 {
-  double Latency = 1.3e-6;              ///< seconds a message
-  double LinkBandwidth = 10.0e9;        ///< bytes a second between nodes
-  double SharedMemoryBandwidth = 5.0e9; ///< bytes a second between ranks of one node
+  double Latency = Edison::Latency;                             ///< seconds a message
+  double LinkBandwidth = Edison::LinkBandwidth;                 ///< bytes a second between nodes
+  double SharedMemoryBandwidth = Edison::SharedMemoryBandwidth; ///< bytes a second within a node
 };
 
 /// The most messages a rank sends through the nodes: s - 1 in each phase within the node, and

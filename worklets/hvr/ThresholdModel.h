@@ -25,6 +25,7 @@
 // move work from the ranks that hold the visible cells to those that hold only air.
 
 #include "AssessCells.h"
+#include "Edison.h"
 #include "ImageTiling.h"
 #include "Ranks.h"
 #include "device/Device.h"
@@ -65,9 +66,9 @@ struct ThresholdCosts
   /// Moving bytes between ranks, at each end: the paper's machine's node interface of 10 GB/s
   /// (hvr-scale's network model, hvrScaleModel.h) shared by a node's 12 ranks, between nodes;
   /// 5 GB/s a rank within one node. Transfers, not fitted.
-  double InterfaceBandwidth = 10e9;
-  int RanksPerInterface = 12;
-  double LocalBandwidth = 5e9;
+  double InterfaceBandwidth = Edison::InjectionBandwidth;
+  int RanksPerInterface = Edison::RanksPerNode;
+  double LocalBandwidth = Edison::SharedMemoryBandwidth;
 
   /// The seconds a byte sent between two of `ranks` ranks costs each end: 0 for one rank, which
   /// sends nothing; within one node's ranks at LocalBandwidth; beyond, a node's interface shared
